@@ -1,0 +1,156 @@
+"""The environment contract shared by every environment of the paper.
+
+An *episode* is a mutable environment instance.  Every environment honours:
+
+- ``valid_actions()``: the valid actions of the current state, in the canonical order;
+- ``step(action, rng)``: apply one agent action.  An action that is not valid is replaced by
+  ``valid[rng.randint(len(valid))]`` (the only time an environment draws from the generator);
+- ``key``: the hashable plain state key used by the memories;
+- ``reward`` (extrinsic, 0 or 1), ``done`` and ``steps`` (the step counter);
+- ``branch()``: an independent copy, cheap enough for the one-step lookahead;
+- ``intrinsic()``: the goal-directed intrinsic reward (GDIR, Tables 6 and 7) of the state;
+- ``lookahead()``: for every valid action, ``(action, next_key, next_reward, next_gdir,
+  next_episode_or_None)`` — the outcome of branching and stepping that action.  Discrete
+  environments answer from a per-state cache (no copy at all); ``None`` in the last place
+  means the next episode was not materialised.
+
+Discrete environments are deterministic graphs: a :class:`Graph` names the start node, the
+successors of a node, its key, its extrinsic reward, whether it ends the episode and its GDIR.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Hashable
+
+
+@dataclass(frozen=True)
+class EnvInfo:
+    """Metadata of an environment, rendered into Tables 6 and 7."""
+
+    name: str
+    state_space: str
+    action_space: str
+    start_state: str
+    goal_state: str
+    max_timestep: str
+    extrinsic_reward: str
+    intrinsic_reward: str
+
+
+class Graph:
+    """A deterministic discrete environment as a graph over hashable nodes.
+
+    Subclasses set ``start``, ``step_limit``, ``sticky`` and implement ``_successors``,
+    ``key_of``, ``goal_of``, ``terminal_of`` and ``gdir_of``.
+
+    ``sticky`` environments (maze, Hanoi) do not check ``done`` in ``step``: stepping after the
+    goal moves on, and reward 1 and done stay set.  Non-sticky ones (Nim) ignore a step once done.
+    """
+
+    start: Hashable
+    step_limit: int
+    sticky: bool = True
+    env_id: str = ""
+
+    def __init__(self) -> None:
+        self._succ: dict[Hashable, tuple[tuple[int, Hashable], ...]] = {}
+        self._outcomes: dict[Hashable, tuple[tuple[int, Hashable, int, float, None], ...]] = {}
+
+    # --- to implement -------------------------------------------------------------------
+    def _successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
+        raise NotImplementedError
+
+    def key_of(self, node: Hashable) -> Hashable:
+        return node
+
+    def goal_of(self, node: Hashable) -> int:
+        raise NotImplementedError
+
+    def terminal_of(self, node: Hashable) -> bool:
+        return self.goal_of(node) == 1
+
+    def gdir_of(self, node: Hashable) -> float:
+        raise NotImplementedError
+
+    # --- shared ---------------------------------------------------------------------------
+    def successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
+        """``(action, next_node)`` for every valid action of ``node``, canonical order (cached)."""
+        succ = self._succ.get(node)
+        if succ is None:
+            succ = self._succ[node] = tuple(self._successors(node))
+        return succ
+
+    def outcomes(self, node: Hashable) -> tuple:
+        """Cached lookahead of a node reached with reward 0 and not done."""
+        out = self._outcomes.get(node)
+        if out is None:
+            out = self._outcomes[node] = tuple(
+                (a, self.key_of(n), self.goal_of(n), self.gdir_of(n), None)
+                for a, n in self.successors(node)
+            )
+        return out
+
+    def reset(self) -> GraphEpisode:
+        """A fresh episode at the start state."""
+        return GraphEpisode(self, self.start, 0, self.goal_of(self.start), self.terminal_of(self.start))
+
+    def info(self) -> EnvInfo:
+        raise NotImplementedError
+
+
+class GraphEpisode:
+    """One episode of a :class:`Graph` environment: five fields, copied in a microsecond."""
+
+    __slots__ = ("graph", "node", "steps", "reward", "done")
+
+    def __init__(self, graph: Graph, node: Hashable, steps: int, reward: int, done: bool) -> None:
+        self.graph = graph
+        self.node = node
+        self.steps = steps
+        self.reward = reward
+        self.done = done
+
+    @property
+    def key(self) -> Hashable:
+        return self.graph.key_of(self.node)
+
+    @property
+    def state(self) -> Any:
+        return self.node
+
+    def valid_actions(self) -> tuple[int, ...]:
+        return tuple(a for a, _ in self.graph.successors(self.node))
+
+    def intrinsic(self) -> float:
+        return self.graph.gdir_of(self.node)
+
+    def branch(self) -> GraphEpisode:
+        return GraphEpisode(self.graph, self.node, self.steps, self.reward, self.done)
+
+    def step(self, action: int, rng) -> None:
+        graph = self.graph
+        if self.done and not graph.sticky:
+            return
+        succ = graph.successors(self.node)
+        for a, nxt in succ:
+            if a == action:
+                break
+        else:
+            a, nxt = succ[rng.randint(len(succ))]
+        self.node = nxt
+        self.steps += 1
+        if graph.goal_of(nxt) == 1:
+            self.reward = 1
+        if graph.terminal_of(nxt):
+            self.done = True
+
+    def lookahead(self) -> tuple:
+        if not self.done and not self.reward:
+            return self.graph.outcomes(self.node)
+        out = []
+        for a in self.valid_actions():
+            nxt = self.branch()
+            nxt.step(a, None)
+            out.append((a, nxt.key, nxt.reward, nxt.intrinsic(), nxt))
+        return tuple(out)

@@ -1,0 +1,132 @@
+"""The evaluation protocol (Section 4.4, Algorithm 4 as run).
+
+For each of the cell's runs: a fresh start episode; the Go phase (Go-Explore and
+Go-Explore-Count, runs after the first); the generator reseeded for the run; the explore
+loop until done or the step limit; one final agent call on the final state; the outcome;
+hippocampal replay (when on) after a run that solved.  One generator per cell, owned here.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+from gdir.experiments import Cell
+from gdir.fidelity import PAPER, Fidelity
+from gdir.intrinsic import GDIR, NONE, Intrinsic
+from gdir.results import SCHEMA, summarise
+from gdir.rng import LegacyRandom
+
+
+def make_agent(cell: Cell, fidelity: Fidelity = PAPER):
+    """The agent of a cell (a fresh memory)."""
+    from gdir.agents.go_explore import GoExploreAgent
+    from gdir.agents.tabular import QAgent, RandomAgent, TDAgent
+
+    agent = cell.agent
+    if agent == "random":
+        return RandomAgent()
+    if agent in ("td-train", "td-test"):
+        return TDAgent(epsilon=1.0)
+    if agent in ("q-train", "q-test"):
+        return QAgent(epsilon=1.0)
+    r = cell.random_range
+    if r is not None:
+        if fidelity.random_intrinsic_coordinates:
+            intrinsic = Intrinsic("random", r, cell.trial, 10)
+        else:
+            intrinsic = Intrinsic("random", r, 0, 1)
+        return GoExploreAgent("explore-count", intrinsic, fidelity)
+    variant = agent.removesuffix("-gdir")
+    return GoExploreAgent(variant, GDIR if agent.endswith("-gdir") else NONE, fidelity)
+
+
+def random_seed(cell: Cell, run: int, fidelity: Fidelity) -> int:
+    if cell.random_range is not None and not fidelity.random_intrinsic_coordinates:
+        return cell.trial * 100 + run
+    return cell.seed(run)
+
+
+def run_episodes(env, agent, cell: Cell, rng: LegacyRandom, fidelity: Fidelity, replay: bool) -> list[dict]:
+    """Algorithm 4: ``cell.runs`` runs of ``agent`` on ``env``; one record per run."""
+    from gdir.agents.replay import hippocampal_replay
+
+    repeated = getattr(env, "repeated", False)
+    limit = env.step_limit
+    records = []
+    for i in range(cell.runs):
+        counts = Counter() if repeated else None
+        if agent.has_go_phase and i > 0:
+            ep, actions = agent.go(env, rng, counts)
+        else:
+            ep, actions = env.reset(), None
+        rng.seed(random_seed(cell, i, fidelity))
+        act = agent.act
+        step = ep.step
+        if counts is None:
+            while not ep.done and ep.steps < limit:
+                a = act(ep, actions, None, False, rng)
+                step(a, rng)
+                actions = (actions, a)
+        else:
+            while not ep.done and ep.steps < limit:
+                counts[ep.key] += 1
+                a = act(ep, actions, counts, False, rng)
+                step(a, rng)
+                actions = (actions, a)
+            counts[ep.key] += 1
+        act(ep, actions, counts, False, rng)
+        solved = ep.reward == 1
+        records.append({"solved": bool(solved), "steps": int(ep.steps), "memory": agent.memory_size()})
+        if replay:
+            trajectory = agent.solved_trajectory()
+            if trajectory is not None and (solved or not fidelity.replay_only_after_solve):
+                hippocampal_replay(agent, env, trajectory, rng, fidelity, repeated)
+    return records
+
+
+def run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
+    """Compute a cell: the result document without provenance."""
+    from gdir.envs import make_env
+
+    if cell.family == "ppo":
+        from gdir.agents.ppo import run_ppo_cell
+
+        return run_ppo_cell(cell)
+    env = make_env(cell.env)
+    agent = make_agent(cell, fidelity)
+    rng = LegacyRandom(0)
+    if cell.agent in ("td-test", "q-test"):
+        # Test runs (epsilon 0) continue from the table the Train runs left.
+        run_episodes(env, agent, cell, rng, fidelity, False)
+        agent.epsilon = 0.0
+    records = run_episodes(env, agent, cell, rng, fidelity, cell.replay)
+    return {
+        "schema": SCHEMA,
+        "cell": cell_record(cell),
+        "fidelity": fidelity.name,
+        "summary": summarise(records),
+        "runs_detail": records,
+    }
+
+
+def cell_record(cell: Cell) -> dict:
+    return {
+        "id": cell.id,
+        "env": cell.env,
+        "agent": cell.agent,
+        "replay": cell.replay,
+        "trial": cell.trial,
+        "runs": cell.runs,
+    }
+
+
+def timed_run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
+    """:func:`run_cell` plus the provenance block."""
+    from gdir.provenance import provenance
+
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    doc = run_cell(cell, fidelity)
+    doc["provenance"] = provenance(time.perf_counter() - t0, time.process_time() - c0)
+    return doc

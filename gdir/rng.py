@@ -1,0 +1,79 @@
+"""The run's random-number generator: numpy's legacy Mersenne Twister, consumed in Python.
+
+The authors' notebooks call ``numpy.random.seed(i)`` at every run and then draw with
+``numpy.random.randint``, ``numpy.random.rand`` and ``numpy.random.choice``.  Calling those
+functions costs microseconds each; this class reads the same MT19937 stream in blocks and
+applies numpy's legacy algorithms to it, so every draw equals the draw ``RandomState`` would
+make (``tests/test_rng.py`` checks the equality over long mixed sequences):
+
+- ``randint(n)``: masked rejection on 32-bit words (no word is consumed when ``n == 1``);
+- ``rand()``: a 53-bit double from two words, ``((a >> 5) * 2**26 + (b >> 6)) / 2**53``;
+- ``choice(seq)``: ``seq[randint(len(seq))]`` (what ``RandomState.choice`` does without ``p``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_BLOCK = 2048
+_TWO_26 = 67108864.0
+_TWO_53 = 9007199254740992.0
+
+
+class LegacyRandom:
+    """A ``numpy.random.RandomState``-compatible stream owned by one evaluation."""
+
+    __slots__ = ("_bitgen", "_buf", "_pos")
+
+    def __init__(self, seed: int = 0) -> None:
+        self._bitgen = np.random.MT19937(0)
+        self.seed(seed)
+
+    def seed(self, seed: int) -> None:
+        """Reseed exactly as ``numpy.random.seed(seed)`` does (legacy ``init_genrand``)."""
+        self._bitgen._legacy_seeding(int(seed))
+        self._buf: list[int] = []
+        self._pos = 0
+
+    def _word(self) -> int:
+        pos = self._pos
+        buf = self._buf
+        if pos == len(buf):
+            buf = self._buf = self._bitgen.random_raw(_BLOCK).tolist()
+            pos = 0
+        self._pos = pos + 1
+        return buf[pos]
+
+    def randint(self, n: int) -> int:
+        """An integer in ``[0, n)``, as ``RandomState.randint(n)``."""
+        if n <= 1:
+            if n == 1:
+                return 0
+            raise ValueError("randint needs n >= 1")
+        rng = n - 1
+        mask = (1 << rng.bit_length()) - 1
+        word = self._word
+        while True:
+            v = word() & mask
+            if v <= rng:
+                return v
+
+    def choice(self, seq):
+        """An element of ``seq``, as ``RandomState.choice(seq)``."""
+        return seq[self.randint(len(seq))]
+
+    def rand(self) -> float:
+        """A float in ``[0, 1)``, as ``RandomState.rand()``."""
+        a = self._word() >> 5
+        b = self._word() >> 6
+        return (a * _TWO_26 + b) / _TWO_53
+
+    def rand_at(self, count: int, index: int) -> float:
+        """Element ``index`` of ``RandomState.rand(count)``; consumes all ``count`` draws."""
+        value = 0.0
+        for k in range(count):
+            a = self._word() >> 5
+            b = self._word() >> 6
+            if k == index:
+                value = (a * _TWO_26 + b) / _TWO_53
+        return value
