@@ -129,4 +129,5 @@ def timed_run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
     c0 = time.process_time()
     doc = run_cell(cell, fidelity)
     doc["provenance"] = provenance(time.perf_counter() - t0, time.process_time() - c0)
+    doc["provenance"].update(doc.pop("_timing", {}))
     return doc

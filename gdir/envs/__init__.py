@@ -74,7 +74,12 @@ def is_discrete(env_id: str) -> bool:
 
 @lru_cache(maxsize=32)
 def make_env(env_id: str):
-    """The environment of an env id (cached per process: environments are immutable)."""
+    """The environment of an env id, shared per process (episodes never share mutable state)."""
+    return build_env(env_id)
+
+
+def build_env(env_id: str):
+    """A new environment instance of an env id."""
     family, params = parse_env_id(env_id)
     if family == "maze":
         from gdir.envs.maze import UnwalledMaze, WalledMaze

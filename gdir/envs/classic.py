@@ -80,22 +80,24 @@ class ClassicEnv:
         return ClassicEpisode(self, self.start_state(), 0, None, 0, 0, False)
 
     # -- physics (gymnasium) -------------------------------------------------------------------
-    def _advance(self, ep: ClassicEpisode, action: int) -> bool:
-        """Load ``ep`` into the gymnasium env, apply ``action`` ``repeat`` times, read back."""
+    def _advance(self, ep: ClassicEpisode, action: int) -> tuple[bool, bool]:
+        """Load ``ep`` into the gymnasium env, apply ``action`` ``repeat`` times, read back.
+
+        Returns ``(terminated, truncated)`` as the *last* inner step reports them.
+        """
         u = self._unwrapped
         u.state = ep.state
         self._limit._elapsed_steps = ep.elapsed
         if hasattr(u, "steps_beyond_terminated"):
             u.steps_beyond_terminated = ep.beyond
-        done = False
+        terminated = truncated = False
         step = self._gym.step
         for _ in range(self.repeat):
             _, _, terminated, truncated, _ = step(action)
-            done = terminated or truncated
         ep.state = u.state
         ep.elapsed = self._limit._elapsed_steps
         ep.beyond = getattr(u, "steps_beyond_terminated", None)
-        return done
+        return bool(terminated), bool(truncated)
 
 
 class ClassicEpisode:
@@ -131,9 +133,9 @@ class ClassicEpisode:
         env = self.env
         if action not in env.actions:
             action = env.actions[rng.randint(len(env.actions))]
-        done = env._advance(self, action)
+        terminated, truncated = env._advance(self, action)
         self.steps += env.repeat
-        if done:
+        if terminated or truncated:
             self.done = True
             self.reward = 1 if env.success(self.state, self.steps) else 0
 
