@@ -22,10 +22,8 @@ def _git(*args: str) -> str | None:
 
 
 def provenance(wall_seconds: float, cpu_seconds: float) -> dict:
-    import numpy
-
-    versions = {"python": platform.python_version(), "numpy": numpy.__version__}
-    for name in ("gymnasium", "stable_baselines3", "torch"):
+    versions = {"python": platform.python_version()}
+    for name in ("numpy", "gymnasium", "stable_baselines3", "torch"):
         mod = sys.modules.get(name)
         if mod is not None:
             versions[name] = getattr(mod, "__version__", "?")

@@ -13,8 +13,6 @@ make (``tests/test_rng.py`` checks the equality over long mixed sequences):
 
 from __future__ import annotations
 
-import numpy as np
-
 _BLOCK = 2048
 _TWO_26 = 67108864.0
 _TWO_53 = 9007199254740992.0
@@ -23,23 +21,39 @@ _TWO_53 = 9007199254740992.0
 class LegacyRandom:
     """A ``numpy.random.RandomState``-compatible stream owned by one evaluation."""
 
-    __slots__ = ("_bitgen", "_buf", "_pos")
+    __slots__ = ("_bitgen", "_buf", "_pos", "_seed")
 
     def __init__(self, seed: int = 0) -> None:
-        self._bitgen = np.random.MT19937(0)
+        self._bitgen = None
         self.seed(seed)
 
     def seed(self, seed: int) -> None:
-        """Reseed exactly as ``numpy.random.seed(seed)`` does (legacy ``init_genrand``)."""
-        self._bitgen._legacy_seeding(int(seed))
+        """Reseed exactly as ``numpy.random.seed(seed)`` does (legacy ``init_genrand``).
+
+        The generator is built lazily, at the first draw after a reseed: a run that draws
+        nothing (and a process that never draws) costs nothing, not even numpy's import.
+        """
+        self._seed = int(seed)
         self._buf: list[int] = []
         self._pos = 0
+
+    def _refill(self, keep: list[int]) -> list[int]:
+        if self._seed is not None:
+            if self._bitgen is None:
+                import numpy as np
+
+                self._bitgen = np.random.MT19937(0)
+            self._bitgen._legacy_seeding(self._seed)
+            self._seed = None
+        buf = self._buf = keep + self._bitgen.random_raw(_BLOCK).tolist()
+        self._pos = 0
+        return buf
 
     def _word(self) -> int:
         pos = self._pos
         buf = self._buf
         if pos == len(buf):
-            buf = self._buf = self._bitgen.random_raw(_BLOCK).tolist()
+            buf = self._refill([])
             pos = 0
         self._pos = pos + 1
         return buf[pos]
@@ -70,10 +84,12 @@ class LegacyRandom:
 
     def rand_at(self, count: int, index: int) -> float:
         """Element ``index`` of ``RandomState.rand(count)``; consumes all ``count`` draws."""
-        value = 0.0
-        for k in range(count):
-            a = self._word() >> 5
-            b = self._word() >> 6
-            if k == index:
-                value = (a * _TWO_26 + b) / _TWO_53
-        return value
+        need = 2 * count
+        pos = self._pos
+        buf = self._buf
+        if pos + need > len(buf):
+            buf = self._refill(buf[pos:])
+            pos = 0
+        self._pos = pos + need
+        at = pos + 2 * index
+        return ((buf[at] >> 5) * _TWO_26 + (buf[at + 1] >> 6)) / _TWO_53

@@ -14,8 +14,6 @@ from __future__ import annotations
 from collections import Counter
 from math import inf, sqrt
 
-import numpy as np
-
 from gdir.agents.trajectory import Trajectory, to_list
 from gdir.fidelity import PAPER, Fidelity
 from gdir.intrinsic import NONE, Intrinsic
@@ -51,126 +49,124 @@ class GoExploreAgent:
         self.has_go_phase = variant != "explore-count"
         self.random_policy = variant == "go-explore"
         self.inloop = variant == "explore-count" and fidelity.explore_count_inloop_intrinsic
+        self._flags = (
+            intrinsic.kind == "random",
+            intrinsic.kind == "gdir",
+            fidelity.visit_before_done_check,
+            not fidelity.explore_score_ignores_selected,
+            not fidelity.stored_next_intrinsic,
+            self.inloop,
+            self.random_policy,
+        )
         self.index: dict = {}
-        self.R: list[int] = []
-        self.I: list[float] = []
-        self.M: list[int] = []
-        self.S: list[int] = []
-        self.V: list[int] = []
-        self.A: list[Trajectory] = []
+        self.entries: list[list] = []
         self.last_solved = -1
 
     # --- archive --------------------------------------------------------------------------
     def memory_size(self) -> int:
-        return len(self.R)
+        return len(self.entries)
 
-    def _add(self, key, reward, intrinsic, moves, actions) -> int:
-        idx = len(self.R)
-        self.index[key] = idx
-        self.R.append(reward)
-        self.I.append(intrinsic)
-        self.M.append(moves)
-        self.S.append(0)
-        self.V.append(0)
-        self.A.append(actions)
+    def _add(self, key, reward, intrinsic, moves, actions) -> list:
+        """A new entry ``[reward, intrinsic, moves, selected, visits, trajectory, order]``."""
+        entry = [reward, intrinsic, moves, 0, 0, actions, len(self.entries)]
+        self.index[key] = entry
+        self.entries.append(entry)
         if reward == 1:
-            self.last_solved = idx
-        return idx
+            self.last_solved = entry[6]
+        return entry
 
     def solved_trajectory(self) -> list[int] | None:
         """Actions of the last entry (insertion order) whose reward is 1, or None."""
         if self.last_solved < 0:
             return None
-        return to_list(self.A[self.last_solved])
+        return to_list(self.entries[self.last_solved][5])
 
     # --- Algorithm 1 ----------------------------------------------------------------------
     def act(self, ep, actions: Trajectory, counts: Counter | None, replay: bool, rng):
-        """One agent call on episode ``ep`` (never mutated); returns the action to take."""
-        fid = self.fidelity
-        intr = self.intrinsic
-        kind = intr.kind
-        if kind == "random":
-            cur_intr = intr.random_value(rng)
-        elif kind == "gdir":
-            cur_intr = ep.intrinsic()
-        else:
-            cur_intr = 0.0
+        """One agent call on episode ``ep`` (never mutated); returns the action to take.
+
+        Entry fields: 0 reward, 1 intrinsic, 2 moves, 3 selected, 4 visits, 5 trajectory.
+        """
+        random_kind, gdir_kind, visit_first, with_selected, fresh, inloop, random_policy = self._flags
+        if random_kind:  # drawn at every call, used only for a new entry
+            cur_intr = self.intrinsic.random_value(rng)
         key = ep.key
         if counts is not None:
             key = (key, counts[key])
         index = self.index
-        R, I, M, S, V, A = self.R, self.I, self.M, self.S, self.V, self.A
-        idx = index.get(key)
-        if idx is None:
-            idx = self._add(key, ep.reward, cur_intr, ep.steps, actions)
+        cur = index.get(key)
+        if cur is None:
+            if gdir_kind:
+                cur_intr = ep.intrinsic()
+            elif not random_kind:
+                cur_intr = 0.0
+            cur = self._add(key, ep.reward, cur_intr, ep.steps, actions)
         done = ep.done
-        if fid.visit_before_done_check or not done:
+        if visit_first or not done:
             if replay:
-                V[idx] = 0
-                S[idx] = 0
+                cur[4] = 0
+                cur[3] = 0
             else:
-                V[idx] += 1
+                cur[4] += 1
         if done:
             if ep.reward > 0:
-                I[idx] = ep.reward
+                cur[1] = ep.reward
             return None
 
         moves = ep.steps + 1
-        score_next = not replay and not self.random_policy
-        with_selected = not fid.explore_score_ignores_selected
-        fresh = not fid.stored_next_intrinsic
-        inloop = self.inloop
+        score_next = not (replay or random_policy)
         best_i = -inf
         best_s = -inf
         best_a = None
-        outcomes = ep.lookahead()
+        outcomes = ep.outs
+        if outcomes is None:
+            outcomes = ep.lookahead()
         for a, nkey, nrew, ngdir, _ in outcomes:
             if counts is not None:
                 nkey = (nkey, counts.get(nkey, 0) + 1)
-            j = index.get(nkey)
-            if j is None:
-                if kind == "gdir":
-                    nval = ngdir
-                elif kind == "random":
-                    nval = intr.random_value(rng)
-                else:
-                    nval = 0.0
-                j = self._add(nkey, nrew, nval, moves, (actions, a))
-                nint = nval
-            else:
-                if nrew > R[j]:
-                    R[j] = nrew
-                    M[j] = moves
-                    S[j] = V[j] = 0
-                    A[j] = (actions, a)
-                    if nrew == 1 and j > self.last_solved:
-                        self.last_solved = j
-                elif nrew == R[j] and M[j] > moves:
-                    M[j] = moves
-                    S[j] = V[j] = 0
-                    A[j] = (actions, a)
-                nint = None
-            if fresh:
-                if kind == "gdir":
+            e = index.get(nkey)
+            if e is None:
+                if gdir_kind:
                     ival = ngdir
-                elif kind == "random":
-                    ival = nint if nint is not None else intr.random_value(rng)
+                elif random_kind:
+                    ival = self.intrinsic.random_value(rng)
                 else:
                     ival = 0.0
+                e = self._add(nkey, nrew, ival, moves, (actions, a))
             else:
-                ival = I[j]
+                r = e[0]
+                if nrew == r:
+                    if e[2] > moves:
+                        e[2] = moves
+                        e[3] = e[4] = 0
+                        e[5] = (actions, a)
+                elif nrew > r:
+                    e[0] = nrew
+                    e[2] = moves
+                    e[3] = e[4] = 0
+                    e[5] = (actions, a)
+                    if nrew == 1 and e[6] > self.last_solved:
+                        self.last_solved = e[6]
+                if fresh:
+                    if gdir_kind:
+                        ival = ngdir
+                    elif random_kind:
+                        ival = self.intrinsic.random_value(rng)
+                    else:
+                        ival = 0.0
+                else:
+                    ival = e[1]
             if ival > best_i:
                 best_i = ival
             if score_next:
-                counted = V[j] + S[j] if with_selected else V[j]
-                sc = 1000 * R[j] + 10 * I[j] + sqrt(M[j]) - 100 * sqrt(counted)
+                sc = 1000 * e[0] + 10 * e[1] + sqrt(e[2]) - 100 * sqrt(e[4] + e[3] if with_selected else e[4])
                 if sc > best_s:
                     best_s = sc
                     best_a = a
             if inloop:
-                I[idx] = DISCOUNT * best_i
+                cur[1] = DISCOUNT * best_i
         if outcomes and not inloop:
-            I[idx] = DISCOUNT * best_i
+            cur[1] = DISCOUNT * best_i
         if self.random_policy:
             if not outcomes:
                 return None
@@ -180,16 +176,13 @@ class GoExploreAgent:
     # --- Algorithm 2: the Go phase ----------------------------------------------------------
     def choose_go_entry(self) -> int:
         """Index of the entry to return to: highest Eq. 1 score, first strict maximum."""
-        n = len(self.R)
-        if n == 0:
+        import numpy as np
+
+        if not self.entries:
             return -1
-        R = np.array(self.R, dtype=np.float64)
-        scores = (
-            1000 * R
-            + 10 * np.array(self.I, dtype=np.float64)
-            + np.sqrt(np.array(self.M, dtype=np.float64))
-            - 100 * np.sqrt(np.array(self.S, dtype=np.float64) + np.array(self.V, dtype=np.float64))
-        )
+        table = np.array([e[:5] for e in self.entries], dtype=np.float64)
+        R = table[:, 0]
+        scores = 1000 * R + 10 * table[:, 1] + np.sqrt(table[:, 2]) - 100 * np.sqrt(table[:, 3] + table[:, 4])
         if self.fidelity.go_excludes_solved:
             scores[R == 1] = -inf
         best = int(np.argmax(scores))
@@ -207,10 +200,11 @@ class GoExploreAgent:
         idx = self.choose_go_entry()
         if idx < 0:
             return ep, None
-        trajectory = self.A[idx]
+        entry = self.entries[idx]
+        trajectory = entry[5]
         for a in to_list(trajectory):
             if counts is not None:
                 counts[ep.key] += 1
             ep.step(a, rng)
-        self.S[idx] += 1
+        entry[3] += 1
         return ep, trajectory

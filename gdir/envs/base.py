@@ -56,6 +56,7 @@ class Graph:
     def __init__(self) -> None:
         self._succ: dict[Hashable, tuple[tuple[int, Hashable], ...]] = {}
         self._outcomes: dict[Hashable, tuple[tuple[int, Hashable, int, float, None], ...]] = {}
+        self._trans: dict[Hashable, dict] = {}
 
     # --- to implement -------------------------------------------------------------------
     def _successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
@@ -81,39 +82,62 @@ class Graph:
             succ = self._succ[node] = tuple(self._successors(node))
         return succ
 
+    def transitions(self, node: Hashable) -> dict[int, tuple]:
+        """``{action: (next_node, next_key, next_goal, next_terminal, next_outcomes)}`` (cached).
+
+        ``next_outcomes`` is the next node's lookahead when it ends nothing (else None), so a
+        step hands the episode its next lookahead without another lookup.
+        """
+        trans = self._trans.get(node)
+        if trans is None:
+            trans = self._trans[node] = {
+                a: (n, self.key_of(n), self.goal_of(n), self.terminal_of(n), self._plain_outcomes(n))
+                for a, n in self.successors(node)
+            }
+        return trans
+
+    def _plain_outcomes(self, node: Hashable):
+        if self.goal_of(node) or self.terminal_of(node):
+            return None
+        return self.outcomes(node)
+
     def outcomes(self, node: Hashable) -> tuple:
         """Cached lookahead of a node reached with reward 0 and not done."""
         out = self._outcomes.get(node)
         if out is None:
             out = self._outcomes[node] = tuple(
-                (a, self.key_of(n), self.goal_of(n), self.gdir_of(n), None)
-                for a, n in self.successors(node)
+                (a, self.key_of(n), self.goal_of(n), self.gdir_of(n), None) for a, n in self.successors(node)
             )
         return out
 
     def reset(self) -> GraphEpisode:
         """A fresh episode at the start state."""
-        return GraphEpisode(self, self.start, 0, self.goal_of(self.start), self.terminal_of(self.start))
+        start = self.start
+        return GraphEpisode(
+            self, start, self.key_of(start), 0, self.goal_of(start), self.terminal_of(start), self._plain_outcomes(start)
+        )
 
     def info(self) -> EnvInfo:
         raise NotImplementedError
 
 
 class GraphEpisode:
-    """One episode of a :class:`Graph` environment: five fields, copied in a microsecond."""
+    """One episode of a :class:`Graph` environment: seven fields, copied in a microsecond.
 
-    __slots__ = ("graph", "node", "steps", "reward", "done")
+    ``outs`` holds the cached lookahead of the current node while the episode is at reward 0
+    and not done (None otherwise); agents read it directly on the hot path.
+    """
 
-    def __init__(self, graph: Graph, node: Hashable, steps: int, reward: int, done: bool) -> None:
+    __slots__ = ("graph", "node", "key", "steps", "reward", "done", "outs")
+
+    def __init__(self, graph: Graph, node, key, steps: int, reward: int, done: bool, outs=None) -> None:
         self.graph = graph
         self.node = node
+        self.key = key
         self.steps = steps
         self.reward = reward
         self.done = done
-
-    @property
-    def key(self) -> Hashable:
-        return self.graph.key_of(self.node)
+        self.outs = outs
 
     @property
     def state(self) -> Any:
@@ -126,26 +150,31 @@ class GraphEpisode:
         return self.graph.gdir_of(self.node)
 
     def branch(self) -> GraphEpisode:
-        return GraphEpisode(self.graph, self.node, self.steps, self.reward, self.done)
+        return GraphEpisode(self.graph, self.node, self.key, self.steps, self.reward, self.done, self.outs)
 
     def step(self, action: int, rng) -> None:
         graph = self.graph
         if self.done and not graph.sticky:
             return
-        succ = graph.successors(self.node)
-        for a, nxt in succ:
-            if a == action:
-                break
-        else:
-            a, nxt = succ[rng.randint(len(succ))]
-        self.node = nxt
+        trans = graph._trans.get(self.node) or graph.transitions(self.node)
+        t = trans.get(action)
+        if t is None:
+            if not trans:  # no valid move at all: the agent stays, the clock runs
+                self.steps += 1
+                return
+            succ = graph.successors(self.node)
+            t = trans[succ[rng.randint(len(succ))][0]]
+        self.node, self.key, goal, terminal, outs = t
         self.steps += 1
-        if graph.goal_of(nxt) == 1:
+        if goal == 1:
             self.reward = 1
-        if graph.terminal_of(nxt):
+        if terminal:
             self.done = True
+        self.outs = None if self.reward or self.done else outs
 
     def lookahead(self) -> tuple:
+        if self.outs is not None:
+            return self.outs
         if not self.done and not self.reward:
             return self.graph.outcomes(self.node)
         out = []

@@ -104,6 +104,7 @@ class ClassicEpisode:
     """One episode of a :class:`ClassicEnv`; branching copies seven fields."""
 
     __slots__ = ("env", "state", "elapsed", "beyond", "steps", "reward", "done")
+    outs = None  # no cached lookahead: agents call lookahead()
 
     def __init__(self, env, state, elapsed, beyond, steps, reward, done) -> None:
         self.env = env

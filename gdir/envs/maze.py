@@ -8,8 +8,6 @@ Step limit N×N.  GDIR: -(Manhattan distance to the door) / (H + W - 2).
 
 from __future__ import annotations
 
-import numpy as np
-
 from gdir.envs.base import EnvInfo, Graph
 
 ACTIONS = ("left", "right", "up", "down")
@@ -112,7 +110,9 @@ def unwalled_bricks(n: int) -> frozenset[tuple[int, int]]:
     Free cells are enumerated row by row, excluding bricks, the start and the door, and
     re-enumerated after each brick; the generator is ``RandomState(1)``.
     """
-    rng = np.random.RandomState(1)
+    from gdir.rng import LegacyRandom
+
+    rng = LegacyRandom(1)
     free = [(r, c) for r in range(n) for c in range(n) if (r, c) not in ((0, 0), (n - 1, n - 1))]
     bricks = []
     for _ in range(n * n // 10):
