@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 
-from gdir.experiments import Cell
+from gdir.cell import Cell, code_hash
 from gdir.fidelity import PAPER, Fidelity
 from gdir.intrinsic import GDIR, NONE, Intrinsic
 from gdir.results import SCHEMA, summarise
@@ -130,4 +130,5 @@ def timed_run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
     doc = run_cell(cell, fidelity)
     doc["provenance"] = provenance(time.perf_counter() - t0, time.process_time() - c0)
     doc["provenance"].update(doc.pop("_timing", {}))
+    doc["provenance"]["code_hash"] = code_hash(cell)
     return doc

@@ -1,127 +1,29 @@
-"""Experiment cells, their ids, and the paper's grid (which cells feed which table).
+"""The paper's grid: which cells exist and which table row each feeds.
 
-A cell id is ``{env}/{agent}/{replay}/trial-{k}``; :func:`cell_id` makes it and
-:func:`parse_cell` reads it back (one function each way).
+The cell value and its id grammar live in :mod:`gdir.cell` (re-exported here); this module is
+only the grid, so that editing it never invalidates a cached result.
 """
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass
-
-from gdir.envs import EnvIdError, parse_env_id
-
-TABULAR_AGENTS = ("random", "td-train", "td-test", "q-train", "q-test")
-GO_EXPLORE_AGENTS = (
-    "go-explore",
-    "go-explore-gdir",
-    "go-explore-count",
-    "go-explore-count-gdir",
-    "explore-count",
-    "explore-count-gdir",
+from gdir.cell import (  # noqa: F401  (re-exported)
+    AGENT_PATTERNS,
+    GO_EXPLORE_AGENTS,
+    PPO_AGENTS,
+    RANDOM_RANGES,
+    RANDOM_TRIALS,
+    REPLAYS,
+    RUNS,
+    TABULAR_AGENTS,
+    Cell,
+    CellError,
+    agent_has_replay,
+    cell_id,
+    cell_modules,
+    code_hash,
+    parse_cell,
+    validate_agent,
 )
-PPO_AGENTS = ("ppo-discrete", "ppo-continuous")
-AGENT_PATTERNS = TABULAR_AGENTS + GO_EXPLORE_AGENTS + ("explore-count-random-R",) + PPO_AGENTS
-REPLAYS = ("replay", "no-replay")
-RUNS = 100
-RANDOM_RANGES = (1, 5, 10, 20, 50)
-RANDOM_TRIALS = 10
-
-_RANDOM = re.compile(r"explore-count-random-(\d+)")
-_TRIAL = re.compile(r"trial-(\d+)")
-
-
-class CellError(ValueError):
-    """A malformed cell id or an impossible combination; the message names the part."""
-
-
-@dataclass(frozen=True)
-class Cell:
-    """One experiment cell of Algorithm 4: an environment, an agent, replay on/off and a trial."""
-
-    env: str
-    """Environment id, e.g. ``walled-maze-100``."""
-    agent: str
-    """Agent id, e.g. ``explore-count-gdir`` or ``explore-count-random-5``."""
-    replay: bool
-    """Hippocampal replay on (Go-Explore variants only)."""
-    trial: int = 0
-    """Trial k: run i is seeded with ``k*100 + i`` (random-R: the coordinate of the draw)."""
-    runs: int = RUNS
-    """Runs (episodes) per cell."""
-
-    @property
-    def id(self) -> str:
-        return cell_id(self)
-
-    @property
-    def family(self) -> str:
-        """``tabular``, ``go-explore`` or ``ppo``."""
-        if self.agent in TABULAR_AGENTS:
-            return "tabular"
-        if self.agent in PPO_AGENTS:
-            return "ppo"
-        return "go-explore"
-
-    @property
-    def random_range(self) -> int | None:
-        m = _RANDOM.fullmatch(self.agent)
-        return int(m.group(1)) if m else None
-
-    def seed(self, run: int) -> int:
-        """The seed of run ``run`` (0-based)."""
-        if self.random_range is not None:
-            return run
-        return self.trial * 100 + run
-
-
-def cell_id(cell: Cell) -> str:
-    return f"{cell.env}/{cell.agent}/{'replay' if cell.replay else 'no-replay'}/trial-{cell.trial}"
-
-
-def agent_has_replay(agent: str) -> bool:
-    return agent in GO_EXPLORE_AGENTS or _RANDOM.fullmatch(agent) is not None
-
-
-def validate_agent(agent: str) -> None:
-    if agent in TABULAR_AGENTS or agent in GO_EXPLORE_AGENTS or agent in PPO_AGENTS:
-        return
-    m = _RANDOM.fullmatch(agent)
-    if m and int(m.group(1)) >= 1 and not m.group(1).startswith("0"):
-        return
-    raise CellError(f"unknown agent {agent!r}; valid: {', '.join(AGENT_PATTERNS)} (R a positive integer)")
-
-
-def parse_cell(text: str, runs: int = RUNS) -> Cell:
-    """The cell of an id; :class:`CellError` names the offending part and the valid choices."""
-    parts = text.strip("/").split("/")
-    if len(parts) != 4:
-        raise CellError(
-            f"malformed cell id {text!r}: expected {{env}}/{{agent}}/{{replay}}/trial-{{k}} (4 parts, got {len(parts)})"
-        )
-    env, agent, replay, trial = parts
-    try:
-        family, _ = parse_env_id(env)
-    except EnvIdError as exc:
-        raise CellError(str(exc)) from None
-    validate_agent(agent)
-    if replay not in REPLAYS:
-        raise CellError(f"unknown replay {replay!r}; valid: {', '.join(REPLAYS)}")
-    if replay == "replay" and not agent_has_replay(agent):
-        raise CellError(
-            f"replay 'replay' is not available for agent {agent!r} (it has no hippocampal replay); valid: no-replay"
-        )
-    m = _TRIAL.fullmatch(trial)
-    if not m or (len(m.group(1)) > 1 and m.group(1).startswith("0")):
-        raise CellError(f"malformed trial {trial!r}; valid: trial-K with K a non-negative integer")
-    k = int(m.group(1))
-    cell = Cell(env, agent, replay == "replay", k, runs)
-    if cell.random_range is not None and k >= RANDOM_TRIALS:
-        raise CellError(f"trial {trial!r} out of range for {agent!r}: random-range trials are trial-0..trial-9")
-    if agent in PPO_AGENTS and family not in ("cartpole", "mountaincar"):
-        raise CellError(f"agent {agent!r} runs on cartpole-G[r] and mountaincar[-repeat] only, not {env!r}")
-    return cell
-
 
 # --- the paper's grid -----------------------------------------------------------------------
 
@@ -207,11 +109,7 @@ def table_rows(table: int) -> list[tuple[str, Cell]]:
         agent = f"explore-count-random-{RANDOM_TABLES[table]}"
         return [(str(k + 1), Cell("walled-maze-100", agent, True, k)) for k in range(RANDOM_TRIALS)]
     if table in PPO_TABLES:
-        return [
-            (label, Cell(env, agent, False, k))
-            for label, env, agent in PPO_TABLES[table]
-            for k in range(PPO_SETS)
-        ]
+        return [(label, Cell(env, agent, False, k)) for label, env, agent in PPO_TABLES[table] for k in range(PPO_SETS)]
     raise KeyError(table)
 
 

@@ -18,8 +18,7 @@ QUIRKS: dict[str, str] = {
     "(pre-play kept appending to the same list objects).",
     "explore_score_ignores_selected": "Explore-phase scores take the selection count as 0 "
     "(Algorithm 1 scores the next entry with all its counts).",
-    "visit_before_done_check": "The visit count is updated before the done check "
-    "(Algorithm 1 checks done first).",
+    "visit_before_done_check": "The visit count is updated before the done check (Algorithm 1 checks done first).",
     "stored_next_intrinsic": "The best next intrinsic value is read from the stored entries "
     "(Algorithm 1 takes the fresh GDIR of each next state).",
     "explore_count_inloop_intrinsic": "Explore-Count writes the current entry's intrinsic value "
@@ -61,12 +60,10 @@ class Fidelity:
             return cls(**{q: False for q in QUIRKS})
         prefix = "paper-without:"
         if text.startswith(prefix):
-            names = [n for n in text[len(prefix):].split(",") if n]
+            names = [n for n in text[len(prefix) :].split(",") if n]
             bad = [n for n in names if n not in QUIRKS]
             if bad or not names:
-                raise ValueError(
-                    f"unknown quirk {','.join(bad) or '(none)'!s}; valid quirks: {', '.join(QUIRKS)}"
-                )
+                raise ValueError(f"unknown quirk {','.join(bad) or '(none)'!s}; valid quirks: {', '.join(QUIRKS)}")
             return replace(cls(), **{n: False for n in names})
         raise ValueError(f"unknown fidelity {text!r}; valid: paper, clean, paper-without:QUIRK[,QUIRK]")
 

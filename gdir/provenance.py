@@ -36,5 +36,5 @@ def provenance(wall_seconds: float, cpu_seconds: float) -> dict:
         "platform": platform.platform(),
         "wall_seconds": round(wall_seconds, 3),
         "cpu_seconds": round(cpu_seconds, 3),
-        "finished": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "finished": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }

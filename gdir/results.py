@@ -73,7 +73,9 @@ def load_result(path: str | os.PathLike, expect_cell: str | None = None) -> dict
     except (OSError, json.JSONDecodeError) as exc:
         raise ResultError(f"{path}: not a readable result JSON ({exc})") from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
-        raise ResultError(f"{path}: schema {data.get('schema') if isinstance(data, dict) else None!r}, expected {SCHEMA}")
+        raise ResultError(
+            f"{path}: schema {data.get('schema') if isinstance(data, dict) else None!r}, expected {SCHEMA}"
+        )
     for field in ("cell", "summary", "runs_detail"):
         if field not in data:
             raise ResultError(f"{path}: missing field {field!r}")

@@ -156,8 +156,7 @@ class GoExploreAgent:
                         ival = 0.0
                 else:
                     ival = e[1]
-            if ival > best_i:
-                best_i = ival
+            best_i = max(best_i, ival)
             if score_next:
                 sc = 1000 * e[0] + 10 * e[1] + sqrt(e[2]) - 100 * sqrt(e[4] + e[3] if with_selected else e[4])
                 if sc > best_s:

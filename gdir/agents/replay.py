@@ -22,7 +22,9 @@ def hippocampal_replay(agent, env, trajectory: list[int], rng, fidelity: Fidelit
     actions: Trajectory = None
     one_behind = fidelity.preplay_one_behind
     for a in trajectory:
-        remembered.append((ep.branch(), actions, counts.copy() if counts is not None and not fidelity.replay_shared_lists else counts))
+        remembered.append(
+            (ep.branch(), actions, counts.copy() if counts is not None and not fidelity.replay_shared_lists else counts)
+        )
         ep.step(a, rng)
         if counts is not None:
             counts[ep.key] += 1

@@ -7,9 +7,9 @@ without copying anything: the run's later appends build new nodes and leave the 
 
 from __future__ import annotations
 
-from typing import Optional, Tuple
+from typing import Optional
 
-Trajectory = Optional[Tuple["Trajectory", int]]
+Trajectory = Optional[tuple["Trajectory", int]]
 
 
 def to_list(node: Trajectory) -> list[int]:

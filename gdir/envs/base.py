@@ -20,8 +20,9 @@ successors of a node, its key, its extrinsic reward, whether it ends the episode
 
 from __future__ import annotations
 
+from collections.abc import Hashable
 from dataclasses import dataclass
-from typing import Any, Hashable
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -114,7 +115,13 @@ class Graph:
         """A fresh episode at the start state."""
         start = self.start
         return GraphEpisode(
-            self, start, self.key_of(start), 0, self.goal_of(start), self.terminal_of(start), self._plain_outcomes(start)
+            self,
+            start,
+            self.key_of(start),
+            0,
+            self.goal_of(start),
+            self.terminal_of(start),
+            self._plain_outcomes(start),
         )
 
     def info(self) -> EnvInfo:
@@ -128,7 +135,7 @@ class GraphEpisode:
     and not done (None otherwise); agents read it directly on the hot path.
     """
 
-    __slots__ = ("graph", "node", "key", "steps", "reward", "done", "outs")
+    __slots__ = ("done", "graph", "key", "node", "outs", "reward", "steps")
 
     def __init__(self, graph: Graph, node, key, steps: int, reward: int, done: bool, outs=None) -> None:
         self.graph = graph

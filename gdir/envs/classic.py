@@ -103,7 +103,7 @@ class ClassicEnv:
 class ClassicEpisode:
     """One episode of a :class:`ClassicEnv`; branching copies seven fields."""
 
-    __slots__ = ("env", "state", "elapsed", "beyond", "steps", "reward", "done")
+    __slots__ = ("beyond", "done", "elapsed", "env", "reward", "state", "steps")
     outs = None  # no cached lookahead: agents call lookahead()
 
     def __init__(self, env, state, elapsed, beyond, steps, reward, done) -> None:
