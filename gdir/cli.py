@@ -63,17 +63,16 @@ def cmd_cells(args) -> int:
 
 
 def cmd_table(args) -> int:
-    from gdir.tables import render_table
-
     if not 1 <= args.number <= 39:
         return _fail(f"table number must be in 1..39, got {args.number}")
-    text = render_table(args.number, args.format, results_root=args.results)
-    if args.out:
-        from gdir.tables import write_text_atomic
+    from gdir.tables import render, table_data, write_text_atomic
 
-        write_text_atomic(args.out, text)
-    else:
-        sys.stdout.write(text)
+    data = table_data(args.number, results_root=args.results)
+    outputs = [(fmt, path) for fmt, path in (("md", args.out_md), ("tex", args.out_tex)) if path]
+    if not outputs:
+        sys.stdout.write(render(data, args.format))
+    for fmt, path in outputs:
+        write_text_atomic(path, render(data, fmt))
     return 0
 
 
@@ -100,9 +99,10 @@ def main(argv: list[str] | None = None) -> int:
 
     p = sub.add_parser("table", help="render one table from results/")
     p.add_argument("number", type=int)
-    p.add_argument("--format", choices=("md", "tex"), default="md")
+    p.add_argument("--format", choices=("md", "tex"), default="md", help="format printed to stdout")
     p.add_argument("--results", default="results")
-    p.add_argument("--out")
+    p.add_argument("--out-md", help="write the Markdown table here")
+    p.add_argument("--out-tex", help="write the LaTeX table here")
     p.set_defaults(func=cmd_table)
 
     p = sub.add_parser("check", help="diff regenerated numbers against the published ones")

@@ -79,6 +79,12 @@ PPO_TABLES: dict[int, tuple[tuple[str, str, str], ...]] = {
 }
 PPO_SETS = 10
 
+
+def ppo_env(env: str) -> str:
+    """The PPO environment of a Table 3 column: repeated states do not apply to PPO."""
+    return env[:-1] if env.startswith("cartpole") and env.endswith("r") else env
+
+
 AGENT_ROWS = (
     ("Random", "random"),
     ("TD-Learning (Train)", "td-train"),

@@ -14,7 +14,12 @@ import gdir
 def _git(*args: str) -> str | None:
     try:
         out = subprocess.run(
-            ["git", *args], cwd=Path(gdir.__file__).resolve().parent, capture_output=True, text=True, timeout=5
+            ["git", *args],
+            check=False,
+            cwd=Path(gdir.__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=5,
         )
     except (OSError, subprocess.SubprocessError):
         return None

@@ -89,7 +89,8 @@ class GoExploreAgent:
         """
         random_kind, gdir_kind, visit_first, with_selected, fresh, inloop, random_policy = self._flags
         if random_kind:  # drawn at every call, used only for a new entry
-            cur_intr = self.intrinsic.random_value(rng)
+            intr = self.intrinsic
+            cur_intr = -intr.scale * rng.rand_at(intr.draws, intr.index)
         key = ep.key
         if counts is not None:
             key = (key, counts[key])
@@ -129,7 +130,7 @@ class GoExploreAgent:
                 if gdir_kind:
                     ival = ngdir
                 elif random_kind:
-                    ival = self.intrinsic.random_value(rng)
+                    ival = -intr.scale * rng.rand_at(intr.draws, intr.index)
                 else:
                     ival = 0.0
                 e = self._add(nkey, nrew, ival, moves, (actions, a))

@@ -17,6 +17,7 @@ building the model (their policy initialisation was unseeded): their sets are no
 from __future__ import annotations
 
 import time
+from typing import ClassVar
 
 import numpy as np
 
@@ -33,7 +34,7 @@ def make_gym_env(env_id: str, observation: str):
     from gdir.envs import build_env
 
     class PaperEnv(gym.Env):
-        metadata = {"render_modes": []}
+        metadata: ClassVar[dict] = {"render_modes": []}
 
         def __init__(self) -> None:
             self.base = build_env(env_id)

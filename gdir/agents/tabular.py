@@ -54,13 +54,13 @@ class TDAgent:
             return None
         best = -1
         best_a = None
-        outcomes = ep.lookahead()
+        outcomes = ep.outs
+        if outcomes is None:
+            outcomes = ep.lookahead()
         for a, nkey, _, _, _ in outcomes:
             if counts is not None:
                 nkey = (nkey, counts.get(nkey, 0) + 1)
-            v = V.get(nkey)
-            if v is None:
-                v = V[nkey] = 0
+            v = V.setdefault(nkey, 0)
             if v > best:
                 best = v
                 best_a = a
@@ -84,13 +84,8 @@ class QAgent:
     def memory_size(self) -> int:
         return len(self.Q)
 
-    def _read(self, key):
-        q = self.Q.get(key)
-        if q is None:
-            q = self.Q[key] = 0
-        return q
-
     def act(self, ep, actions: Trajectory, counts: Counter | None, replay: bool, rng):
+        read = self.Q.setdefault  # reading a missing pair inserts it
         key = ep.key
         if counts is not None:
             key = (key, counts[key])
@@ -106,7 +101,7 @@ class QAgent:
             best = -1
             action = None
             for a in valid:
-                q = self._read((key, a))
+                q = read((key, a), 0)
                 if q > best:
                     best = q
                     action = a
@@ -115,6 +110,9 @@ class QAgent:
         nkey = nxt.key
         if counts is not None:
             nkey = (nkey, counts.get(nkey, 0) + 1)
-        target = ep.reward + GAMMA * max(self._read((nkey, b)) for b in nxt.valid_actions())
-        self.Q[(key, action)] = target
+        best_next = -1
+        for b in nxt.valid_actions():
+            q = read((nkey, b), 0)
+            best_next = max(best_next, q)
+        self.Q[(key, action)] = ep.reward + GAMMA * best_next
         return action

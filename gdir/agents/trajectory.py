@@ -7,9 +7,7 @@ without copying anything: the run's later appends build new nodes and leave the 
 
 from __future__ import annotations
 
-from typing import Optional
-
-Trajectory = Optional[tuple["Trajectory", int]]
+Trajectory = tuple["Trajectory", int] | None
 
 
 def to_list(node: Trajectory) -> list[int]:

@@ -58,6 +58,7 @@ class Graph:
         self._succ: dict[Hashable, tuple[tuple[int, Hashable], ...]] = {}
         self._outcomes: dict[Hashable, tuple[tuple[int, Hashable, int, float, None], ...]] = {}
         self._trans: dict[Hashable, dict] = {}
+        self._valid: dict[Hashable, tuple[int, ...]] = {}
 
     # --- to implement -------------------------------------------------------------------
     def _successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
@@ -82,6 +83,13 @@ class Graph:
         if succ is None:
             succ = self._succ[node] = tuple(self._successors(node))
         return succ
+
+    def actions_of(self, node: Hashable) -> tuple[int, ...]:
+        """The valid actions of ``node`` in canonical order (cached)."""
+        valid = self._valid.get(node)
+        if valid is None:
+            valid = self._valid[node] = tuple(a for a, _ in self.successors(node))
+        return valid
 
     def transitions(self, node: Hashable) -> dict[int, tuple]:
         """``{action: (next_node, next_key, next_goal, next_terminal, next_outcomes)}`` (cached).
@@ -151,7 +159,7 @@ class GraphEpisode:
         return self.node
 
     def valid_actions(self) -> tuple[int, ...]:
-        return tuple(a for a, _ in self.graph.successors(self.node))
+        return self.graph.actions_of(self.node)
 
     def intrinsic(self) -> float:
         return self.graph.gdir_of(self.node)

@@ -1,0 +1,29 @@
+# The GDIR reproduction: every cell of Tables 8-39 cached as results/<cell>.json, every table
+# rendered under paper_tables/, every number checked against the paper.
+#
+#   snakemake -j2 all                          # render all 39 tables and the diff (from cache)
+#   snakemake paper_tables/table_16.md         # one table, computing only the cells it needs
+#   snakemake -j2 all --forceall               # recompute everything
+#   snakemake -j2 all --config compute_ppo=true  # also compute PPO sets not yet in results/
+
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+
+configfile: "workflow/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/cells.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/check.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

@@ -1,0 +1,16 @@
+# The regression gate: every published number against the regenerated one (README: "The diff").
+
+
+rule check:
+    output:
+        md="paper_tables/diff.md",
+        json="paper_tables/diff.json",
+    input:
+        tables=[f"paper_tables/table_{n:02d}.md" for n in range(1, 40)],
+        published=sorted(Path("paper_tables/published").glob("table_*.csv")),
+        ledger="paper_tables/deviations.csv",
+        expected="paper_tables/expected.json",
+    log:
+        "logs/check.log",
+    shell:
+        "gdir check --results results --out-md {output.md} --out-json {output.json} > {log} 2>&1 || (cat {log}; exit 1)"

@@ -1,0 +1,24 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: configuration of the GDIR reproduction workflow
+type: object
+properties:
+  tables:
+    type: array
+    items: {type: integer, minimum: 1, maximum: 39}
+    minItems: 1
+    uniqueItems: true
+  runs:
+    type: integer
+    minimum: 1
+    maximum: 100000
+  fidelity:
+    type: string
+    pattern: "^(paper|clean|paper-without:[a-z_]+(,[a-z_]+)*)$"
+  robustness_trials:
+    type: integer
+    minimum: 0
+    maximum: 100
+  compute_ppo:
+    type: boolean
+required: [tables, runs, fidelity, robustness_trials, compute_ppo]
+additionalProperties: false
