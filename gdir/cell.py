@@ -131,7 +131,7 @@ _COMMON_MODULES = (
     "gdir/fidelity.py",
     "gdir/intrinsic.py",
     "gdir/evaluate.py",
-    "gdir/results.py",
+    "gdir/summary.py",
     "gdir/cell.py",
     "gdir/envs/__init__.py",
     "gdir/envs/base.py",
@@ -148,8 +148,9 @@ _AGENT_MODULES = {
     "go-explore": ("gdir/agents/go_explore.py", "gdir/agents/replay.py", "gdir/agents/trajectory.py"),
     "ppo": ("gdir/agents/ppo.py",),
 }
-#: PPO cells do not run the discrete evaluation loop, the generator or the intrinsic functions.
-_PPO_COMMON = ("gdir/__init__.py", "gdir/cell.py", "gdir/results.py", "gdir/envs/__init__.py", "gdir/envs/base.py")
+#: PPO cells use only the PPO protocol, the classic-control environment and the summary: hours
+#: of CPU are not thrown away for an edit that cannot change them.
+_PPO_COMMON = ("gdir/summary.py",)
 
 
 def cell_modules(cell: Cell) -> tuple[str, ...]:

@@ -36,13 +36,27 @@ def cmd_run(args) -> int:
         from dataclasses import replace
 
         cell = replace(cell, runs=args.runs)
+    import os
+    from pathlib import Path
+
     from gdir.evaluate import timed_run_cell
     from gdir.results import SUMMARY_KEYS, result_path, write_json_atomic
 
+    out = args.out or str(result_path("results", cell.id))
+    if out != "-":  # fail before hours of work, not after
+        parent = Path(out).parent
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            return _fail(f"--out {out!r}: cannot create directory {str(parent)!r} ({exc.strerror or exc})")
+        if not os.access(parent, os.W_OK) or Path(out).is_dir():
+            return _fail(f"--out {out!r}: not a writable file path")
     doc = timed_run_cell(cell, fidelity)
-    out = args.out or result_path("results", cell.id)
     if out != "-":
-        write_json_atomic(out, doc)
+        try:
+            write_json_atomic(out, doc)
+        except OSError as exc:
+            return _fail(f"--out {out!r}: cannot write ({exc.strerror or exc})")
     line = {k: doc["summary"][k] for k in SUMMARY_KEYS}
     print(json.dumps({"cell": cell.id, **line}))
     return 0
@@ -82,6 +96,49 @@ def cmd_check(args) -> int:
     return check_main(args)
 
 
+def cmd_quirks(args) -> int:
+    from gdir.quirks import main as quirks_main
+
+    return quirks_main(args)
+
+
+def cmd_verify(args) -> int:
+    """Recompute cells from scratch and compare with their cached JSON (provenance aside)."""
+    from gdir.cell import code_hash
+    from gdir.evaluate import run_cell
+    from gdir.experiments import CellError, all_cells, parse_cell, verification_sample
+    from gdir.results import ResultError, load_result, result_path
+
+    try:
+        cells = [parse_cell(c) for c in args.cells] if args.cells else verification_sample(args.results)
+    except CellError as exc:
+        return _fail(str(exc))
+    bad = 0
+    for cell in cells:
+        path = result_path(args.results, cell.id)
+        try:
+            cached = load_result(path, cell.id)
+        except ResultError as exc:
+            print(f"FAIL {cell.id}: {exc}")
+            bad += 1
+            continue
+        fresh = run_cell(cell)
+        same = all(fresh[k] == cached[k] for k in ("schema", "cell", "fidelity", "summary", "runs_detail"))
+        print(f"{'ok  ' if same else 'FAIL'} {cell.id}")
+        bad += not same
+    stale = []
+    for cell in all_cells():
+        path = result_path(args.results, cell.id)
+        if path.exists():
+            recorded = load_result(path, cell.id).get("provenance", {}).get("code_hash")
+            if recorded is not None and recorded != code_hash(cell):
+                stale.append(cell.id)
+    print(f"verified {len(cells)} cells, {bad} differ; {len(stale)} cached results record another code hash")
+    for cid in stale[:20]:
+        print(f"  stale code hash: {cid}")
+    return 1 if bad else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = _Parser(prog="gdir", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -114,6 +171,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out-json", default="paper_tables/diff.json")
     p.add_argument("--bless", action="store_true", help="record the current classes as blessed")
     p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("quirks", help="report which published cells each quirk changes")
+    p.add_argument("--results", default="results")
+    p.add_argument("--out", default="paper_tables/quirks.md")
+    p.add_argument("--workers", type=int, default=2)
+    p.set_defaults(func=cmd_quirks)
+
+    p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
+    p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")
+    p.add_argument("--results", default="results")
+    p.set_defaults(func=cmd_verify)
 
     args = parser.parse_args(argv)
     return args.func(args)

@@ -14,8 +14,8 @@ from collections import Counter
 from gdir.cell import Cell, code_hash
 from gdir.fidelity import PAPER, Fidelity
 from gdir.intrinsic import GDIR, NONE, Intrinsic
-from gdir.results import SCHEMA, summarise
 from gdir.rng import LegacyRandom
+from gdir.summary import SCHEMA, summarise
 
 
 def make_agent(cell: Cell, fidelity: Fidelity = PAPER):

@@ -160,3 +160,47 @@ def _unique(cells) -> list[Cell]:
     for c in cells:
         seen.setdefault(c, None)
     return list(seen)
+
+
+def verification_sample(results_root="results") -> list[Cell]:
+    """Cells that CI recomputes from scratch: every environment and every agent, cheaply.
+
+    Fast discrete and continuous cells cover all agents and environments; for each PPO agent
+    the committed set with the fewest runs is taken (a few seconds each).
+    """
+    from pathlib import Path
+
+    ids = [
+        "unwalled-maze-10/random/no-replay/trial-0",
+        "unwalled-maze-10/td-test/no-replay/trial-0",
+        "unwalled-maze-20/go-explore-count-gdir/replay/trial-0",
+        "walled-maze-10/q-test/no-replay/trial-0",
+        "walled-maze-10/go-explore/no-replay/trial-0",
+        "walled-maze-20/explore-count-gdir/no-replay/trial-0",
+        "walled-maze-100/explore-count-gdir/replay/trial-0",
+        "walled-maze-100/explore-count-random-1/replay/trial-0",
+        "hanoi-3/go-explore-gdir/replay/trial-0",
+        "hanoi-3/q-train/no-replay/trial-0",
+        "nim-11/td-train/no-replay/trial-0",
+        "nim-21/go-explore-count/replay/trial-0",
+        "nim-21/explore-count/replay/trial-0",
+        "cartpole-50/explore-count/replay/trial-0",
+        "cartpole-50r/go-explore-count/replay/trial-0",
+        "mountaincar-repeat/go-explore-gdir/replay/trial-0",
+        "mountaincar/random/no-replay/trial-0",
+    ]
+    cells = [parse_cell(i) for i in ids]
+    for agent in PPO_AGENTS:
+        best = None
+        for c in ppo_cells():
+            p = Path(results_root) / f"{c.id}.json"
+            if c.agent != agent or not p.exists():
+                continue
+            import json
+
+            n = json.loads(p.read_text())["summary"]["runs"]
+            if best is None or n < best[0]:
+                best = (n, c)
+        if best is not None:
+            cells.append(best[1])
+    return cells

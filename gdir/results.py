@@ -13,36 +13,11 @@ import os
 import tempfile
 from pathlib import Path
 
-SCHEMA = 1
-SUMMARY_KEYS = (
-    "solve_count",
-    "runs",
-    "first_solve_run",
-    "first_solve_memory",
-    "steps_avg",
-    "steps_min",
-    "steps_max",
-)
+from gdir.summary import SCHEMA, SUMMARY_KEYS, summarise  # noqa: F401  (re-exported)
 
 
 class ResultError(ValueError):
     """A result file that is corrupt, of another schema, or of another cell."""
-
-
-def summarise(runs_detail: list[dict]) -> dict:
-    """The summary of Algorithm 4's per-run outcomes (``reference-semantics.md``)."""
-    solved = [r for r in runs_detail if r["solved"]]
-    first = next((i for i, r in enumerate(runs_detail) if r["solved"]), None)
-    steps = [r["steps"] for r in solved]
-    return {
-        "solve_count": len(solved),
-        "runs": len(runs_detail),
-        "first_solve_run": None if first is None else first + 1,
-        "first_solve_memory": None if first is None else runs_detail[first]["memory"],
-        "steps_avg": sum(steps) / len(steps) if steps else None,
-        "steps_min": min(steps) if steps else None,
-        "steps_max": max(steps) if steps else None,
-    }
 
 
 def write_json_atomic(path: str | os.PathLike, data: dict) -> None:
@@ -69,16 +44,16 @@ def load_result(path: str | os.PathLike, expect_cell: str | None = None) -> dict
     """Load a result file, checking its schema and (if given) its cell id."""
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise ResultError(f"{path}: not a readable result JSON ({exc})") from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
         raise ResultError(
             f"{path}: schema {data.get('schema') if isinstance(data, dict) else None!r}, expected {SCHEMA}"
         )
-    for field in ("cell", "summary", "runs_detail"):
-        if field not in data:
-            raise ResultError(f"{path}: missing field {field!r}")
+    for field, kind in (("cell", dict), ("summary", dict), ("runs_detail", list)):
+        if not isinstance(data.get(field), kind):
+            raise ResultError(f"{path}: field {field!r} missing or not a {kind.__name__}")
     if expect_cell is not None and data["cell"].get("id") != expect_cell:
         raise ResultError(f"{path}: holds cell {data['cell'].get('id')!r}, expected {expect_cell!r}")
     return data

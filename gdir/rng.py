@@ -64,6 +64,8 @@ class LegacyRandom:
             if n == 1:
                 return 0
             raise ValueError("randint needs n >= 1")
+        if n > 1 << 32:
+            raise ValueError("randint supports n <= 2**32 (RandomState draws 64-bit words beyond)")
         rng = n - 1
         mask = (1 << rng.bit_length()) - 1
         word = self._word

@@ -55,9 +55,7 @@ DISCRETE_COLUMNS = [
     "Nim 1001",
 ]
 # Table 1/2 column -> full results table (Sections E, F, G, H).
-DISCRETE_SOURCE = dict(
-    zip(DISCRETE_COLUMNS, [8, 9, 10, 14, 15, 16, 25, 26, 27, 28, 29])
-)
+DISCRETE_SOURCE = dict(zip(DISCRETE_COLUMNS, [8, 9, 10, 14, 15, 16, 25, 26, 27, 28, 29]))
 
 CONTINUOUS_COLUMNS = [
     "Cart Pole 50",
@@ -158,15 +156,9 @@ KNOWN_CONTRADICTIONS: dict[Cell, str] = {
         "Table 3 prints 7; Table 37 First Solve Run is 3 (7 is Table 37's solve rate 7/100)"
     ),
     (4, "Min Steps", "[-5,0]"): "Table 4 prints 557; Table 21 Avg row Min is 557.2",
-    (24, "Avg", "Solve Rate"): (
-        "printed 4/100; mean of trials is 4.0/100 (format only: one decimal elsewhere)"
-    ),
-    (24, "Avg", "Min"): (
-        "printed 561; mean of solved trials (532.0, 590.0) is 561.0 (format only)"
-    ),
-    (24, "Avg", "Max"): (
-        "printed 8695; mean of solved trials (7972.0, 9418.0) is 8695.0 (format only)"
-    ),
+    (24, "Avg", "Solve Rate"): ("printed 4/100; mean of trials is 4.0/100 (format only: one decimal elsewhere)"),
+    (24, "Avg", "Min"): ("printed 561; mean of solved trials (532.0, 590.0) is 561.0 (format only)"),
+    (24, "Avg", "Max"): ("printed 8695; mean of solved trials (7972.0, 9418.0) is 8695.0 (format only)"),
 }
 
 VALUE = re.compile(r"-|\d+(\.\d+)?(/100)?")
@@ -276,13 +268,8 @@ def trial_average(table: int) -> dict[str, str]:
     g = grid(table)
     trials = [g[t] for t in TRIALS]
     solved = [t for t in trials if t["First Solve Run"] != "-"]
-    rate = sum(Decimal(t["Solve Rate"].removesuffix("/100")) for t in trials) / len(
-        trials
-    )
-    runs = [
-        Decimal(100) if t["First Solve Run"] == "-" else Decimal(t["First Solve Run"])
-        for t in trials
-    ]
+    rate = sum(Decimal(t["Solve Rate"].removesuffix("/100")) for t in trials) / len(trials)
+    runs = [Decimal(100) if t["First Solve Run"] == "-" else Decimal(t["First Solve Run"]) for t in trials]
     out = {
         "Solve Rate": f"{half_up(rate)}/100",
         "First Solve Run": str(half_up(sum(runs) / len(runs))),
@@ -304,9 +291,7 @@ def check_trial_averages() -> Iterator[Comparison]:
 def check_ppo_averages() -> Iterator[Comparison]:
     for table in (36, 39):
         for row, cells in grid(table).items():
-            runs = [
-                Decimal(100) if cells[s] == "-" else Decimal(cells[s]) for s in SETS
-            ]
+            runs = [Decimal(100) if cells[s] == "-" else Decimal(cells[s]) for s in SETS]
             ref = str(half_up(sum(runs) / len(runs)))
             got = cells["Average"]
             yield (table, row, "Average"), got, f"recomputed {ref}", got == ref
@@ -344,9 +329,7 @@ def test_paper_agrees_with_itself(name: str) -> None:
     disagree = {cell: (got, ref) for cell, got, ref, ok in comparisons if not ok}
     for cell, (got, ref) in sorted(disagree.items()):
         note = KNOWN_CONTRADICTIONS.get(cell, "NEW, not in KNOWN_CONTRADICTIONS")
-        print(
-            f"contradiction Table {cell[0]} / {cell[1]} / {cell[2]}: printed {got} vs {ref} -- {note}"
-        )
+        print(f"contradiction Table {cell[0]} / {cell[1]} / {cell[2]}: printed {got} vs {ref} -- {note}")
     expected = {cell for cell in KNOWN_CONTRADICTIONS if cell in compared}
     assert set(disagree) == expected
 
@@ -375,9 +358,7 @@ def test_table_layout(table: int) -> None:
     rows, columns = LAYOUT[table]
     records = load(table)
     assert len(records) == len(rows) * len(columns)
-    assert [(r["row"], r["column"]) for r in records] == [
-        (r, c) for r in rows for c in columns
-    ]
+    assert [(r["row"], r["column"]) for r in records] == [(r, c) for r in rows for c in columns]
     assert all(r["table"] == str(table) for r in records)
     for r in records:
         assert VALUE.fullmatch(r["value"]), r

@@ -21,7 +21,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from gdir.results import SCHEMA
+from gdir.summary import SCHEMA
 
 MAX_RUNS = 100
 LEARN_TIMESTEPS = 200
@@ -88,7 +88,7 @@ def run_ppo_cell(cell, max_runs: int | None = None) -> dict:
     from stable_baselines3 import PPO
 
     from gdir.evaluate import cell_record
-    from gdir.results import summarise
+    from gdir.summary import summarise
 
     torch.set_num_threads(1)
     observation = "binned" if cell.agent == "ppo-discrete" else "raw"

@@ -22,11 +22,12 @@ ENV_PATTERNS = (
     "mountaincar-repeat",
 )
 
+_N = r"(0|[1-9][0-9]*)"  # no leading zeros: one id per environment
 _RULES = (
-    (re.compile(r"(unwalled|walled)-maze-(\d+)"), "maze"),
-    (re.compile(r"hanoi-(\d+)"), "hanoi"),
-    (re.compile(r"nim-(\d+)(?:-k(\d+))?"), "nim"),
-    (re.compile(r"cartpole-(\d+)(r?)"), "cartpole"),
+    (re.compile(rf"(unwalled|walled)-maze-{_N}"), "maze"),
+    (re.compile(rf"hanoi-{_N}"), "hanoi"),
+    (re.compile(rf"nim-{_N}(?:-k{_N})?"), "nim"),
+    (re.compile(rf"cartpole-{_N}(r?)"), "cartpole"),
     (re.compile(r"mountaincar(-repeat)?"), "mountaincar"),
 )
 
@@ -65,7 +66,9 @@ def parse_env_id(env_id: str) -> tuple[str, tuple]:
                 raise EnvIdError(f"env {env_id!r}: Cart Pole goal G must be in 1..199 (200-step limit), got {g}")
             return family, (g, m.group(2) == "r")
         return family, (m.group(1) is not None,)
-    raise EnvIdError(f"unknown env {env_id!r}; valid: {', '.join(ENV_PATTERNS)} (N, G, K integers)")
+    raise EnvIdError(
+        f"unknown env {env_id!r}; valid: {', '.join(ENV_PATTERNS)} (N, G, K integers without leading zeros)"
+    )
 
 
 def is_discrete(env_id: str) -> bool:

@@ -440,24 +440,35 @@ def _jinja():
         undefined=jinja2.StrictUndefined,
     )
     env.filters["tex"] = tex_escape
+    env.filters["md"] = md_escape
     return env
 
 
+_TEX = {
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "#": r"\#",
+    "_": r"\_",
+    "^": r"\^{}",
+    "$": r"\$",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "|": r"\textbar{}",
+    "<": r"\textless{}",
+    ">": r"\textgreater{}",
+}
+
+
 def tex_escape(text: str) -> str:
-    out = str(text)
-    for a, b in (
-        ("\\", r"\textbackslash{}"),
-        ("&", r"\&"),
-        ("%", r"\%"),
-        ("#", r"\#"),
-        ("_", r"\_"),
-        ("^", r"\^{}"),
-        ("$", r"\$"),
-        ("{", r"\{"),
-        ("}", r"\}"),
-    ):
-        out = out.replace(a, b)
-    return out
+    """Escape LaTeX specials in one pass (so replacements are never escaped again)."""
+    return "".join(_TEX.get(ch, ch) for ch in str(text))
+
+
+def md_escape(text: str) -> str:
+    """Escape the Markdown table separator."""
+    return str(text).replace("|", "\\|")
 
 
 def render(data: TableData, fmt: str) -> str:

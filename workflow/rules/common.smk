@@ -1,4 +1,5 @@
 # Helpers: the grid comes from gdir.experiments (one source of truth); rules stay thin.
+import json
 from pathlib import Path
 
 from gdir import experiments as ex
@@ -23,13 +24,29 @@ def result_file(cell):
     return f"{RESULTS}/{cell.id}.json"
 
 
-def cell_modules_of(wildcards):
-    """The gdir source files a cell depends on: editing one reruns exactly its cells."""
-    return list(ex.cell_modules(ex.parse_cell(wildcards.cell)))
-
-
 def cell_code_hash(wildcards):
+    """Content hash of the gdir modules the cell depends on (gdir.cell.cell_modules)."""
     return ex.code_hash(ex.parse_cell(wildcards.cell))
+
+
+def cell_staleness(wildcards):
+    """A fresh flag file when the cached result was computed by other code, else nothing.
+
+    The result records the content hash of the modules it depends on; when an edit changes
+    that hash, the flag (newer than the result) makes Snakemake rerun exactly this cell.  A
+    result that records no hash is taken as current.
+    """
+    cell = ex.parse_cell(wildcards.cell)
+    path = Path(result_file(cell))
+    if not path.exists():
+        return []
+    try:
+        recorded = json.loads(path.read_text()).get("provenance", {}).get("code_hash")
+    except (OSError, ValueError):
+        return [f".stale/{RESULTS}/{cell.id}.flag"]
+    if recorded is None or recorded == ex.code_hash(cell):
+        return []
+    return [f".stale/{RESULTS}/{cell.id}.flag"]
 
 
 def cell_runtime(wildcards):
