@@ -52,8 +52,10 @@ def load_result(path: str | os.PathLike, expect_cell: str | None = None) -> dict
             f"{path}: schema {data.get('schema') if isinstance(data, dict) else None!r}, expected {SCHEMA}"
         )
     for field, kind in (("cell", dict), ("summary", dict), ("runs_detail", list)):
-        if not isinstance(data.get(field), kind):
-            raise ResultError(f"{path}: field {field!r} missing or not a {kind.__name__}")
+        if field not in data:
+            raise ResultError(f"{path}: missing field {field!r}")
+        if not isinstance(data[field], kind):
+            raise ResultError(f"{path}: field {field!r} is not a {kind.__name__}")
     if expect_cell is not None and data["cell"].get("id") != expect_cell:
         raise ResultError(f"{path}: holds cell {data['cell'].get('id')!r}, expected {expect_cell!r}")
     return data
