@@ -67,8 +67,8 @@ class GoExploreAgent:
         return len(self.entries)
 
     def _add(self, key, reward, intrinsic, moves, actions) -> list:
-        """A new entry ``[reward, intrinsic, moves, selected, visits, trajectory, order]``."""
-        entry = [reward, intrinsic, moves, 0, 0, actions, len(self.entries)]
+        """A new entry ``[reward, intrinsic, moves, selected, visits, trajectory, order, sqrt(moves)]``."""
+        entry = [reward, intrinsic, moves, 0, 0, actions, len(self.entries), sqrt(moves)]
         self.index[key] = entry
         self.entries.append(entry)
         if reward == 1:
@@ -85,7 +85,8 @@ class GoExploreAgent:
     def act(self, ep, actions: Trajectory, counts: Counter | None, replay: bool, rng):
         """One agent call on episode ``ep`` (never mutated); returns the action to take.
 
-        Entry fields: 0 reward, 1 intrinsic, 2 moves, 3 selected, 4 visits, 5 trajectory.
+        Entry fields: 0 reward, 1 intrinsic, 2 moves, 3 selected, 4 visits, 5 trajectory,
+        6 insertion order, 7 sqrt(moves) (kept with moves: the score reads it at every step).
         """
         random_kind, gdir_kind, visit_first, with_selected, fresh, inloop, random_policy = self._flags
         if random_kind:  # drawn at every call, used only for a new entry
@@ -139,11 +140,13 @@ class GoExploreAgent:
                 if nrew == r:
                     if e[2] > moves:
                         e[2] = moves
+                        e[7] = sqrt(moves)
                         e[3] = e[4] = 0
                         e[5] = (actions, a)
                 elif nrew > r:
                     e[0] = nrew
                     e[2] = moves
+                    e[7] = sqrt(moves)
                     e[3] = e[4] = 0
                     e[5] = (actions, a)
                     if nrew == 1 and e[6] > self.last_solved:
@@ -157,9 +160,10 @@ class GoExploreAgent:
                         ival = 0.0
                 else:
                     ival = e[1]
-            best_i = max(best_i, ival)
+            if ival > best_i:
+                best_i = ival
             if score_next:
-                sc = 1000 * e[0] + 10 * e[1] + sqrt(e[2]) - 100 * sqrt(e[4] + e[3] if with_selected else e[4])
+                sc = 1000 * e[0] + 10 * e[1] + e[7] - 100 * sqrt(e[4] + e[3] if with_selected else e[4])
                 if sc > best_s:
                     best_s = sc
                     best_a = a

@@ -18,25 +18,28 @@ def hippocampal_replay(agent, env, trajectory: list[int], rng, fidelity: Fidelit
     """Replay ``trajectory`` into ``agent``'s archive (Algorithm 3)."""
     ep = env.reset()
     counts: Counter | None = Counter({ep.key: 1}) if repeated else None
-    remembered: list[tuple[object, Trajectory, Counter | None]] = []
-    actions: Trajectory = None
+    shared = fidelity.replay_shared_lists
     one_behind = fidelity.preplay_one_behind
+    act = agent.act
+    remembered = []
+    actions: Trajectory = None
     for a in trajectory:
-        remembered.append(
-            (ep.branch(), actions, counts.copy() if counts is not None and not fidelity.replay_shared_lists else counts)
-        )
+        if shared:  # the replay pass will see the final lists, not these
+            remembered.append(ep.branch())
+        else:
+            remembered.append((ep.branch(), actions, None if counts is None else counts.copy()))
         ep.step(a, rng)
         if counts is not None:
             counts[ep.key] += 1
         if one_behind:
-            agent.act(ep, actions, counts, True, rng)
+            act(ep, actions, counts, True, rng)
             actions = (actions, a)
         else:
             actions = (actions, a)
-            agent.act(ep, actions, counts, True, rng)
-    shared = fidelity.replay_shared_lists
-    for before, acts_then, counts_then in reversed(remembered):
-        if shared:
-            agent.act(before, actions, counts, True, rng)
-        else:
-            agent.act(before, acts_then, counts_then, True, rng)
+            act(ep, actions, counts, True, rng)
+    if shared:
+        for before in reversed(remembered):
+            act(before, actions, counts, True, rng)
+    else:
+        for before, acts_then, counts_then in reversed(remembered):
+            act(before, acts_then, counts_then, True, rng)

@@ -113,6 +113,7 @@ class QAgent:
         best_next = -1
         for b in nxt.valid_actions():
             q = read((nkey, b), 0)
-            best_next = max(best_next, q)
+            if q > best_next:
+                best_next = q
         self.Q[(key, action)] = ep.reward + GAMMA * best_next
         return action
