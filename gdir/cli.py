@@ -176,6 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--results", default="results")
     p.add_argument("--out", default="paper_tables/quirks.md")
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--all-random", action="store_true", help="also recompute the 50 random-intrinsic cells per quirk")
     p.set_defaults(func=cmd_quirks)
 
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")

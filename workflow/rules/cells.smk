@@ -5,7 +5,7 @@ rule cell:
     output:
         f"{RESULTS}/{{cell}}.json",
     input:
-        cell_staleness,
+        cell_modules_of,
     params:
         code_hash=cell_code_hash,
         fidelity=FIDELITY,
@@ -13,16 +13,10 @@ rule cell:
     threads: 1
     resources:
         runtime=cell_runtime,
+    conda:
+        "../envs/gdir.yaml"
     log:
         f"logs/cells/{{cell}}{TAG}.log",
     shell:
         "gdir run {wildcards.cell} --out {output} --fidelity {params.fidelity} --runs {params.runs} > {log} 2>&1"
 
-
-rule stale_flag:
-    output:
-        temp(".stale/{results}/{cell}.flag"),
-    log:
-        "logs/stale/{results}/{cell}.log",
-    shell:
-        "touch {output} 2> {log}"

@@ -10,6 +10,8 @@ rule check:
         published=sorted(Path("paper_tables/published").glob("table_*.csv")),
         ledger="paper_tables/deviations.csv",
         expected="paper_tables/expected.json",
+    conda:
+        "../envs/gdir.yaml"
     log:
         "logs/check.log",
     shell:

@@ -1,5 +1,4 @@
 # Helpers: the grid comes from gdir.experiments (one source of truth); rules stay thin.
-import json
 from pathlib import Path
 
 from gdir import experiments as ex
@@ -29,29 +28,18 @@ def cell_code_hash(wildcards):
     return ex.code_hash(ex.parse_cell(wildcards.cell))
 
 
-def cell_staleness(wildcards):
-    """A fresh flag file when the cached result was computed by other code, else nothing.
+def cell_modules_of(wildcards):
+    """The gdir source files the cell depends on (gdir.cell.cell_modules).
 
-    The result records the content hash of the modules it depends on; when an edit changes
-    that hash, the flag (newer than the result) makes Snakemake rerun exactly this cell.  A
-    result that records no hash is taken as current.
+    Editing (or touching) one of them reruns exactly the cells that depend on it; on a fresh
+    clone the results are checked out after gdir/ and plan nothing.
     """
-    cell = ex.parse_cell(wildcards.cell)
-    path = Path(result_file(cell))
-    if not path.exists():
-        return []
-    try:
-        recorded = json.loads(path.read_text()).get("provenance", {}).get("code_hash")
-    except (OSError, ValueError):
-        return [f".stale/{RESULTS}/{cell.id}.flag"]
-    if recorded is None or recorded == ex.code_hash(cell):
-        return []
-    return [f".stale/{RESULTS}/{cell.id}.flag"]
+    return list(ex.cell_modules(ex.parse_cell(wildcards.cell)))
 
 
 def cell_runtime(wildcards):
     """Minutes a cell may take (for cluster profiles): PPO sets are long."""
-    return 360 if "/ppo-" in wildcards.cell else 30
+    return 360 if ex.parse_cell(wildcards.cell).family == "ppo" else 30
 
 
 def wanted(cell):

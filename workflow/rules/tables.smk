@@ -9,6 +9,8 @@ rule table:
         table_inputs,
     params:
         results=RESULTS,
+    conda:
+        "../envs/gdir.yaml"
     log:
         f"logs/tables/table_{{nn}}{TAG}.log",
     shell:
