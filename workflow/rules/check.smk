@@ -10,6 +10,7 @@ rule check:
         published=sorted(Path("paper_tables/published").glob("table_*.csv")),
         ledger="paper_tables/deviations.csv",
         expected="paper_tables/expected.json",
+        checker="gdir/check.py",
     conda:
         "../envs/gdir.yaml"
     log:

@@ -49,9 +49,13 @@ def wanted(cell):
     return Path(result_file(cell)).exists()
 
 
+#: The renderer: a change of its code or templates re-renders every table (seconds).
+RENDERER = ["gdir/tables/__init__.py", *sorted(str(p) for p in Path("gdir/tables/templates").glob("*.j2"))]
+
+
 def table_inputs(wildcards):
     n = int(wildcards.nn)
-    files = [result_file(c) for c in ex.table_cells(n) if wanted(c)]
+    files = RENDERER + [result_file(c) for c in ex.table_cells(n) if wanted(c)]
     if n in (6, 7):
         files += ["gdir/envs/maze.py", "gdir/envs/hanoi.py", "gdir/envs/nim.py", "gdir/envs/classic.py"]
     return files
