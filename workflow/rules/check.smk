@@ -17,3 +17,20 @@ rule check:
         "logs/check.log",
     shell:
         "gdir check --results results --out-md {output.md} --out-json {output.json} > {log} 2>&1 || (cat {log}; exit 1)"
+
+
+rule quirks:
+    # Not part of `all` (about 25 minutes of CPU): which published cells each quirk changes.
+    output:
+        md="paper_tables/quirks.md",
+        json="paper_tables/quirks.json",
+    input:
+        results=[result_file(c) for c in ex.discrete_cells() + ex.continuous_cells()],
+        fidelity="gdir/fidelity.py",
+    threads: 2
+    conda:
+        "../envs/gdir.yaml"
+    log:
+        "logs/quirks.log",
+    shell:
+        "gdir quirks --results results --out {output.md} --workers {threads} > {log} 2>&1"
