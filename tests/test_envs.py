@@ -290,21 +290,9 @@ def test_unwalled_maze_bricks_follow_the_seeded_draws():
     assert make_env("unwalled-maze-10").bricks == frozenset(bricks)
 
 
-def test_walled_maze_10_layout():
+def test_walled_maze_10_layout(walled_maze_10_picture):
     """Walls on column 4, row 5 and column 8 from row 1 down; openings (5,2), (5,6), (7,4), (5,9)."""
-    picture = [
-        "X...#.....",
-        "....#...#.",
-        "....#...#.",
-        "....#...#.",
-        "....#...#.",
-        "##.###.##.",
-        "....#...#.",
-        "........#.",
-        "....#...#.",
-        "....#...#D",
-    ]
-    assert make_env("walled-maze-10").drawing() == picture
+    assert make_env("walled-maze-10").drawing() == walled_maze_10_picture
 
 
 @pytest.mark.parametrize("n", [4, 10, 20, 100], ids=lambda n: f"walled-maze-{n}")

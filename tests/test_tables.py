@@ -486,25 +486,12 @@ def test_table5_pairs_and_bold(full_root):
 
 # --- Tables 6 and 7 ---------------------------------------------------------------------------
 
-WALLED_10 = [
-    "X...#.....",
-    "....#...#.",
-    "....#...#.",
-    "....#...#.",
-    "....#...#.",
-    "##.###.##.",
-    "....#...#.",
-    "........#.",
-    "....#...#.",
-    "....#...#D",
-]
 
-
-def test_table6_contains_maze_drawings(tmp_path):
+def test_table6_contains_maze_drawings(tmp_path, walled_maze_10_picture):
     md = render_table(6, "md", tmp_path)
     lines = md.splitlines()
     i = lines.index("walled-maze-10 (X agent, D door, # brick, . free):")
-    assert lines[i + 1 : i + 11] == WALLED_10
+    assert lines[i + 1 : i + 11] == walled_maze_10_picture
     j = lines.index("unwalled-maze-10 (X agent, D door, # brick, . free):")
     unwalled = lines[j + 1 : j + 11]
     assert len(unwalled) == 10 and all(len(r) == 10 for r in unwalled)
@@ -514,7 +501,7 @@ def test_table6_contains_maze_drawings(tmp_path):
     tex = render_table(6, "tex", tmp_path)
     body = tex.split(r"\begin{verbatim}")[1].split(r"\end{verbatim}")[0].splitlines()
     k = body.index("walled-maze-10 (X agent, D door, # brick, . free):")
-    assert body[k + 1 : k + 11] == WALLED_10
+    assert body[k + 1 : k + 11] == walled_maze_10_picture
     for rule in (r"\toprule", r"\midrule", r"\bottomrule"):
         assert rule in tex.splitlines()
 

@@ -34,9 +34,7 @@ def _copy_project(dst: Path) -> Path:
 
 def _planned(cwd: Path, *targets: str) -> dict[str, int]:
     env = {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
-    out = subprocess.run(
-        [SNAKEMAKE, "-n", *targets], cwd=cwd, capture_output=True, text=True, env=env, check=False
-    )
+    out = subprocess.run([SNAKEMAKE, "-n", *targets], cwd=cwd, capture_output=True, text=True, env=env, check=False)
     assert out.returncode == 0, out.stdout + out.stderr
     counts = {}
     for line in (out.stdout + out.stderr).splitlines():
