@@ -25,11 +25,3 @@ def from_list(actions) -> Trajectory:
     for a in actions:
         node = (node, a)
     return node
-
-
-def length(node: Trajectory) -> int:
-    n = 0
-    while node is not None:
-        node = node[0]
-        n += 1
-    return n
