@@ -1,6 +1,80 @@
-"""Shared test data."""
+"""Shared test data and helpers.
+
+- :func:`run_gdir` runs ``python -m gdir.cli`` (or any ``-m`` module, via :func:`run_python`) in
+  a second process on *this* checkout: the repository root, resolved from this file, is put
+  first on ``PYTHONPATH``, whatever ``gdir`` is installed in the interpreter's environment.
+- :func:`require_file` guards a test on an oracle or a committed artifact: under ``CI=true`` a
+  missing file fails the test with a message naming it; elsewhere the test is skipped, saying
+  which file is missing.
+- :data:`REFERENCE` is the folder of the authors' reference traces: ``GDIR_REFERENCE`` if set,
+  else ``<repository root>/../shared/reference``.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
+
+#: The root of the checkout under test.
+REPO = Path(__file__).resolve().parents[1]
+#: The reference traces' folder (override: ``GDIR_REFERENCE``).
+REFERENCE = Path(os.environ.get("GDIR_REFERENCE") or REPO.parent / "shared" / "reference")
+TRACES = REFERENCE / "notebook-traces.json"
+
+
+def in_ci() -> bool:
+    return os.environ.get("CI", "").strip().lower() in ("true", "1", "yes")
+
+
+def require(condition: bool, what: str) -> None:
+    """Fail under ``CI=true`` (else skip) unless ``condition``; ``what`` says what is missing."""
+    if condition:
+        return
+    if in_ci():
+        pytest.fail(f"missing under CI=true: {what}", pytrace=False)
+    pytest.skip(f"missing: {what} (under CI=true this fails)")
+
+
+def require_file(path: str | os.PathLike, what: str) -> Path:
+    """``path`` if it exists; else fail under ``CI=true`` or skip, naming ``what`` and the path."""
+    path = Path(path)
+    require(path.exists(), f"{what} ({path})")
+    return path
+
+
+def checkout_env(env: dict[str, str] | None = None) -> dict[str, str]:
+    """``env`` (default: this process's environment) with the checkout first on ``PYTHONPATH``.
+
+    ``PYTHONSAFEPATH`` keeps ``python -m`` from putting the working directory before it, so a
+    ``gdir`` folder in ``cwd`` cannot shadow the checkout either.
+    """
+    env = dict(os.environ if env is None else env)
+    rest = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p and Path(p).resolve() != REPO]
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), *rest])
+    env["PYTHONSAFEPATH"] = "1"
+    return env
+
+
+def run_python(*args: str, cwd, timeout: float = 120, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """``sys.executable *args`` in ``cwd`` on this checkout (see :func:`checkout_env`)."""
+    return subprocess.run(
+        [sys.executable, *args],
+        cwd=cwd,
+        env=checkout_env(env),
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
+
+
+def run_gdir(*args: str, cwd, timeout: float = 120, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """``python -m gdir.cli *args`` in ``cwd`` on this checkout."""
+    return run_python("-m", "gdir.cli", *args, cwd=cwd, timeout=timeout, env=env)
 
 
 @pytest.fixture

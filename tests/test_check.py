@@ -11,10 +11,10 @@ import csv
 import json
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import require, run_gdir
 
 from gdir import experiments as ex
 from gdir.check import equal_as_printed, ppo_row_test
@@ -107,9 +107,6 @@ def work(base, tmp_path) -> Path:
 
 def gdir_check(work: Path, *extra: str) -> subprocess.CompletedProcess:
     cmd = [
-        sys.executable,
-        "-m",
-        "gdir.cli",
         "check",
         "--results",
         str(work / "results"),
@@ -125,7 +122,7 @@ def gdir_check(work: Path, *extra: str) -> subprocess.CompletedProcess:
         str(work / "diff.json"),
         *extra,
     ]
-    return subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=120, check=False)
+    return run_gdir(*cmd, cwd=work)
 
 
 def bless(work: Path) -> None:
@@ -292,6 +289,7 @@ def test_ppo_rows_are_tested_as_distributions(base, tmp_path):
         cells = [c for label, c in ex.table_rows(36) if label == row]
         have = all((base / "results" / f"{c.id}.json").exists() for c in cells)
         classes = {r["class"] for r in rs}
+        require(have, f"every committed PPO set of Table 36 row {row!r} under {base / 'results'}")
         if not have:
             assert classes == {"missing"}, row
             continue
@@ -300,5 +298,4 @@ def test_ppo_rows_are_tested_as_distributions(base, tmp_path):
         p = rs[0]["test"]["p"]
         assert 0.0 <= p <= 1.0
         assert classes == {"consistent" if p > 0.05 else "mismatch"}, row
-    if not complete:
-        pytest.skip("no complete PPO row committed yet")
+    require(complete > 0, "a complete committed PPO row of Table 36")

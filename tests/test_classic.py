@@ -23,10 +23,11 @@ import pytest
 
 gym = pytest.importorskip("gymnasium")
 
+from conftest import TRACES, require_file
+
 from gdir.envs import build_env
 
 ROOT = Path(__file__).resolve().parents[1]
-TRACES = Path("/work/shared/reference/notebook-traces.json")
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore::UserWarning")
 
@@ -572,9 +573,7 @@ def computed(cid: str) -> dict:
 
 @pytest.mark.parametrize("cid", [c for c, _ in EXACT_CELLS])
 def test_cartpole_cell_equals_committed_result(cid):
-    path = ROOT / "results" / f"{cid}.json"
-    if not path.exists():
-        pytest.skip(f"no committed result {path.relative_to(ROOT)}")
+    path = require_file(ROOT / "results" / f"{cid}.json", "a committed result")
     committed = json.loads(path.read_text())
     doc = computed(cid)
     assert doc["runs_detail"] == committed["runs_detail"]
@@ -583,11 +582,10 @@ def test_cartpole_cell_equals_committed_result(cid):
 
 @pytest.mark.parametrize("cid", [c for c, _ in EXACT_CELLS])
 def test_cartpole_cell_equals_notebook_trace(cid):
-    if not TRACES.exists():
-        pytest.skip(f"{TRACES} not present")
-    traces = json.loads(TRACES.read_text())
-    if cid not in traces:
-        pytest.skip(f"no trace for {cid}")
+    traces = json.loads(
+        require_file(TRACES, "the authors' reference traces (set GDIR_REFERENCE to their folder)").read_text()
+    )
+    assert cid in traces, f"{TRACES} has no trace for {cid}"
     doc = computed(cid)
     runs = [[r["solved"], r["steps"]] for r in doc["runs_detail"]]
     assert runs == traces[cid]["runs"]

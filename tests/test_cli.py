@@ -1,4 +1,4 @@
-"""The command line, run as a user would run it (a subprocess, in a scratch directory).
+"""The command line, run as a user would run it (a subprocess of this checkout, in a scratch directory).
 
 ``gdir run CELL`` prints one JSON line and writes the result document; bad input exits 2 with
 one stderr line that names the offending part and the valid choices, writes nothing, and never
@@ -10,9 +10,9 @@ from __future__ import annotations
 import json
 import re
 import subprocess
-import sys
 
 import pytest
+from conftest import run_gdir
 
 from gdir.experiments import RANDOM_RANGES, RANDOM_TRIALS, parse_cell
 from gdir.fidelity import QUIRKS
@@ -31,9 +31,7 @@ LINE_KEYS = [
 
 
 def gdir(*args: str, cwd) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "gdir.cli", *args], check=False, cwd=cwd, capture_output=True, text=True, timeout=120
-    )
+    return run_gdir(*args, cwd=cwd)
 
 
 def test_run_prints_one_line_and_writes_the_document(tmp_path):

@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
+from conftest import run_gdir
 
 from gdir.evaluate import run_cell
 from gdir.experiments import parse_cell
@@ -57,14 +56,7 @@ def test_cell_is_deterministic(cid, tmp_path):
     assert first == second
 
     out = tmp_path / "x.json"
-    proc = subprocess.run(
-        [sys.executable, "-m", "gdir.cli", "run", cid, "--out", str(out)],
-        check=False,
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_gdir("run", cid, "--out", str(out), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     written = json.loads(out.read_text())
     assert "provenance" in written

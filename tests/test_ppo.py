@@ -15,9 +15,11 @@ import pytest
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("torch")
 
+from conftest import require, require_file
+
 from gdir.agents.ppo import run_ppo_cell
 from gdir.experiments import parse_cell
-from gdir.results import SCHEMA, SUMMARY_KEYS, summarise
+from gdir.results import SCHEMA, SUMMARY_KEYS
 
 ROOT = Path(__file__).resolve().parents[1]
 CELL = "cartpole-50/ppo-discrete/no-replay/trial-3"
@@ -53,13 +55,18 @@ def check_document(doc: dict, cid: str, max_runs: int) -> None:
             assert i == len(runs) - 1  # a set stops at its first solve
     s = doc["summary"]
     assert set(SUMMARY_KEYS) <= set(s)
-    assert {k: s[k] for k in SUMMARY_KEYS} == summarise(runs)
+    # a set stops at its first solve, so its summary is known from the last run alone
+    last = runs[-1]
+    if last["solved"]:
+        expected = {"solve_count": 1, "runs": len(runs), "first_solve_run": len(runs)}
+        expected |= {"steps_avg": last["steps"], "steps_min": last["steps"], "steps_max": last["steps"]}
+    else:
+        assert len(runs) == max_runs
+        expected = {"solve_count": 0, "runs": max_runs, "first_solve_run": None}
+        expected |= {"steps_avg": None, "steps_min": None, "steps_max": None}
+    expected["first_solve_memory"] = None
+    assert {k: s[k] for k in SUMMARY_KEYS} == expected
     assert s["runs_budget"] == max_runs
-    first = s["first_solve_run"]
-    assert first is None or (isinstance(first, int) and first == len(runs))
-    if first is None:
-        assert len(runs) == max_runs and s["solve_count"] == 0
-    assert s["first_solve_memory"] is None
     assert "_timing" in doc and len(doc["_timing"]["run_seconds"]) == len(runs)
 
 
@@ -77,16 +84,18 @@ def test_document_shape(twice):
 
 def test_prefix_of_committed_set(twice):
     """The committed 100-run set starts with the same runs (same versions only)."""
-    path = ROOT / "results" / f"{CELL}.json"
-    if not path.exists():
-        pytest.skip("no committed result for this set")
+    path = require_file(ROOT / "results" / f"{CELL}.json", "a committed PPO set")
     committed = json.loads(path.read_text())
     import stable_baselines3
     import torch
 
     versions = committed.get("provenance", {}).get("versions", {})
-    if versions.get("torch") != torch.__version__ or versions.get("stable_baselines3") != stable_baselines3.__version__:
-        pytest.skip(f"committed set made with other versions: {versions}")
+    require(
+        versions.get("torch") == torch.__version__
+        and versions.get("stable_baselines3") == stable_baselines3.__version__,
+        f"a PPO set made with the installed torch {torch.__version__} and stable-baselines3 "
+        f"{stable_baselines3.__version__} ({path} has {versions})",
+    )
     ours = twice[0]["runs_detail"]
     assert committed["runs_detail"][: len(ours)] == ours
 

@@ -1,28 +1,30 @@
 """Exactness against the authors' own runs.
 
-Two sources of truth, each optional so that the suite runs anywhere:
+Two sources of truth:
 
-- the authors' traces, ``/work/shared/reference/notebook-traces.json`` (override with
-  ``GDIR_TRACES``): cell id -> ``{runs: [[solved, steps], ...], first_solve_memory}``, one pair
-  per run of the notebooks.  Absent on a clean CI machine: those tests skip, saying so;
+- the authors' traces, ``<repository root>/../shared/reference/notebook-traces.json`` (the
+  folder can be overridden with ``GDIR_REFERENCE``): cell id -> ``{runs: [[solved, steps], ...],
+  first_solve_memory}``, one pair per run of the notebooks;
 - the committed result JSONs ``results/<cell id>.json``: every recomputed cell must give the
-  committed ``runs_detail`` exactly (a cell whose JSON is not committed yet is skipped).
+  committed ``runs_detail`` exactly.
 
-Every comparison is exact (the computation is deterministic: no tolerance).  The default run
-covers a fast subset (all cells of Nim 11, Hanoi 3, Walled Maze 10 and 20, Unwalled Maze 10 and
-two random-intrinsic trials); ``-m slow`` runs every cell of the discrete and continuous grids.
-Finally the published tables are re-rendered from results and compared as printed.
+Either one missing fails the test under ``CI=true`` (naming the file) and skips it elsewhere
+(``conftest.require_file``).  Every comparison is exact (the computation is deterministic: no
+tolerance).  The default run covers a fast subset (all cells of Nim 11, Hanoi 3, Walled Maze
+10 and 20, Unwalled Maze 10 and two random-intrinsic trials); ``-m slow`` runs every cell of
+the discrete and continuous grids.  Finally the published tables are re-rendered from results
+and compared as printed.
 """
 
 from __future__ import annotations
 
 import csv
 import json
-import os
 from functools import cache
 from pathlib import Path
 
 import pytest
+from conftest import TRACES, require, require_file
 
 from gdir import experiments as ex
 from gdir.check import equal_as_printed
@@ -33,7 +35,6 @@ from gdir.tables import MISSING, table_data
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "results"
 PUBLISHED = ROOT / "paper_tables" / "published"
-TRACES = Path(os.environ.get("GDIR_TRACES", "/work/shared/reference/notebook-traces.json"))
 
 FAST_ENVS = ("nim-11", "hanoi-3", "walled-maze-10", "unwalled-maze-10", "walled-maze-20")
 FAST_CELLS = [c.id for c in ex.discrete_cells() if c.env in FAST_ENVS] + [
@@ -46,10 +47,14 @@ FAST_TABLES = (8, 11, 14, 15, 17, 18, 25, 27)
 
 
 @cache
-def traces() -> dict | None:
-    if not TRACES.exists():
-        return None
+def _traces() -> dict:
     return json.loads(TRACES.read_text())
+
+
+def traces() -> dict:
+    """The reference traces (fails under CI=true, else skips, when the file is missing)."""
+    require_file(TRACES, "the authors' reference traces (set GDIR_REFERENCE to their folder)")
+    return _traces()
 
 
 @cache
@@ -66,8 +71,6 @@ def first_difference(ours: list, theirs: list) -> str:
 
 def check_trace(cid: str) -> None:
     data = traces()
-    if data is None:
-        pytest.skip(f"no reference traces at {TRACES} (set GDIR_TRACES); committed results are checked instead")
     assert cid in data, f"{cid} has no reference trace"
     doc = computed(cid)
     ours = [[r["solved"], r["steps"]] for r in doc["runs_detail"]]
@@ -77,9 +80,7 @@ def check_trace(cid: str) -> None:
 
 
 def check_committed(cid: str) -> None:
-    path = result_path(RESULTS, cid)
-    if not path.exists():
-        pytest.skip(f"{path.relative_to(ROOT)} is not committed yet")
+    path = require_file(result_path(RESULTS, cid), "a committed result")
     committed = load_result(path, cid)
     doc = computed(cid)
     assert committed["fidelity"] == "paper"
@@ -134,8 +135,6 @@ def test_fast_subset_is_what_it_claims():
 
 def test_traces_cover_the_grid():
     data = traces()
-    if data is None:
-        pytest.skip(f"no reference traces at {TRACES}")
     assert set(data) == set(ALL_CELLS)
     for cid, rec in data.items():
         assert len(rec["runs"]) == ex.RUNS, cid
@@ -165,8 +164,8 @@ def compare_with_published(table: int, root) -> None:
 @pytest.mark.parametrize("table", [14, 8, 25, 27], ids=lambda t: f"table-{t}")
 def test_published_table_from_committed_results(table):
     data = table_data(table, RESULTS)
-    if any(v == MISSING for _, _, v in data.items()):
-        pytest.skip(f"results for Table {table} are not all committed yet")
+    missing = [f"{row} / {col}" for row, col, v in data.items() if v == MISSING]
+    require(not missing, f"committed results of Table {table} under {RESULTS} ({len(missing)} cells print '?')")
     compare_with_published(table, RESULTS)
 
 

@@ -9,13 +9,17 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import require, require_file
 
 from gdir import experiments as ex
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 
-pytestmark = pytest.mark.skipif(not Path(SNAKEMAKE).exists(), reason="snakemake is not installed")
+
+@pytest.fixture(autouse=True)
+def _snakemake():
+    require_file(SNAKEMAKE, "the snakemake executable")
 
 
 def _results_complete() -> bool:
@@ -46,8 +50,7 @@ def _planned(cwd: Path, *targets: str) -> dict[str, int]:
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    if not _results_complete():
-        pytest.skip("results/ does not hold every non-PPO cell yet")
+    require(_results_complete(), f"a committed result of every non-PPO cell under {ROOT / 'results'}")
     return _copy_project(tmp_path_factory.mktemp("project"))
 
 
