@@ -21,6 +21,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/cells.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/check.smk"
+include: "workflow/rules/frame.smk"
 
 
 rule all:

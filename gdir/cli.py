@@ -1,4 +1,4 @@
-"""Command line: ``gdir run CELL``, ``gdir cells``, ``gdir table N``, ``gdir check``.
+"""Command line: ``gdir run CELL``, ``gdir cells``, ``gdir table N``, ``gdir check``, ``gdir frame``.
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices.
 """
@@ -102,6 +102,15 @@ def cmd_quirks(args) -> int:
     return quirks_main(args)
 
 
+def cmd_frame(args) -> int:
+    """Write the results frame (one row per cached cell) as CSV: ``paper_tables/cells.csv``."""
+    from gdir.frame import write_cells_csv
+
+    df = write_cells_csv(args.results, args.out)
+    print(f"{len(df)} cells from {args.results} -> {args.out}")
+    return 0
+
+
 def cmd_verify(args) -> int:
     """Recompute cells from scratch and compare with their cached JSON (provenance aside)."""
     from gdir.cell import code_hash
@@ -178,6 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--all-random", action="store_true", help="also recompute the 50 random-intrinsic cells per quirk")
     p.set_defaults(func=cmd_quirks)
+
+    p = sub.add_parser("frame", help="write every cached result as one CSV row (the results frame)")
+    p.add_argument("--results", default="results")
+    p.add_argument("--out", default="paper_tables/cells.csv")
+    p.set_defaults(func=cmd_frame)
 
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
     p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")

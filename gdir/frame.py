@@ -1,0 +1,252 @@
+"""The results frame: every cached cell as one row of a tidy pandas DataFrame.
+
+One loader (:func:`load_frame`) builds the frame from the result JSONs under a results folder;
+every consumer (robustness, claims audit, figures) starts from it.  Long format, one row per
+cell, with ordered categoricals for ``env_base`` and ``agent`` so that sorting follows the
+paper (Tables 8-39: the environment order of :data:`gdir.experiments.AGENT_TABLES`, the agent
+order of :data:`gdir.experiments.AGENT_ROWS`), not the alphabet.  The column contract is
+``/work/coord/FRAME.md`` (the docstring of :data:`COLUMNS` repeats it).
+
+:func:`load_runs` is the per-run companion (one row per run of each cell, from
+``runs_detail``) that the run-by-run figures read.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+import pandas as pd
+
+from gdir import experiments as ex
+from gdir.envs import parse_env_id
+from gdir.results import load_result
+
+try:  # provided by the lead (robustness issue); the fallback keeps plain ids working until then
+    from gdir.envs import split_instance
+except ImportError:  # pragma: no cover - removed once gdir.envs.split_instance lands
+
+    def split_instance(env_id: str) -> tuple[str, int]:
+        return env_id, 1
+
+
+#: Columns of the frame, in order, with their dtypes (FRAME.md).
+COLUMNS: dict[str, str] = {
+    "cell_id": "object",
+    "root": "object",
+    "fidelity": "category",
+    "env": "object",
+    "env_base": "category",  # ordered
+    "env_family": "category",
+    "size": "Int64",
+    "repeated": "bool",
+    "instance": "Int64",
+    "agent": "category",  # ordered
+    "agent_base": "category",
+    "gdir": "bool",
+    "random_range": "Int64",
+    "replay": "bool",
+    "trial": "int64",
+    "runs": "int64",
+    "solve_count": "int64",
+    "solve_rate": "float64",
+    "first_solve_run": "Int64",
+    "first_solve_run_budget": "int64",
+    "first_solve_memory": "Int64",
+    "steps_avg": "float64",
+    "steps_min": "float64",
+    "steps_max": "float64",
+    "random_draws": "Int64",
+    "seed_invariant": "boolean",
+    "cpu_seconds": "float64",
+    "wall_seconds": "float64",
+    "code_hash": "object",
+}
+
+#: Environment families in the paper's order.
+ENV_FAMILIES = ("unwalled-maze", "walled-maze", "hanoi", "nim", "cartpole", "mountaincar")
+
+#: Agents in the paper's row order (Tables 8-19), then the random-range ablation, then PPO.
+PAPER_AGENTS = tuple(a for _, a in ex.AGENT_ROWS)
+
+
+def env_fields(env: str) -> dict:
+    """``env_base``, ``env_family``, ``size``, ``repeated``, ``instance`` of an env id."""
+    base, instance = split_instance(env)
+    family, params = parse_env_id(base)
+    if family == "maze":
+        kind, n = params
+        return dict(env_base=base, env_family=f"{kind}-maze", size=n, repeated=False, instance=instance)
+    if family in ("hanoi", "nim"):
+        return dict(env_base=base, env_family=family, size=params[0], repeated=False, instance=instance)
+    if family == "cartpole":
+        g, repeated = params
+        return dict(env_base=base, env_family=family, size=g, repeated=repeated, instance=instance)
+    return dict(env_base=base, env_family=family, size=pd.NA, repeated=params[0], instance=instance)
+
+
+def agent_fields(agent: str) -> dict:
+    """``agent_base``, ``gdir``, ``random_range`` of an agent id."""
+    cell = ex.Cell("walled-maze-10", agent, False)
+    r = cell.random_range
+    gdir = agent.endswith("-gdir")
+    base = "explore-count" if r is not None else agent.removesuffix("-gdir")
+    return dict(agent_base=base, gdir=gdir, random_range=pd.NA if r is None else r)
+
+
+def _env_sort_key(env_base: str) -> tuple:
+    family, params = parse_env_id(env_base)
+    f = env_fields(env_base)
+    k = params[1] if family == "nim" else 0
+    size = -1 if f["size"] is pd.NA else f["size"]
+    return (ENV_FAMILIES.index(f["env_family"]), size, f["repeated"], k)
+
+
+def env_order(extra: Iterable[str] = ()) -> list[str]:
+    """Base env ids in the paper's order (Tables 8-38), extra ones merged in by family and size."""
+    paper = list(dict.fromkeys(env for env, _ in ex.AGENT_TABLES.values()))
+    return sorted(set(paper) | set(extra), key=_env_sort_key)
+
+
+def agent_order(extra: Iterable[str] = ()) -> list[str]:
+    """Agent ids in the paper's row order, then ``explore-count-random-R`` by R, then PPO."""
+    ranges = sorted({*ex.RANDOM_RANGES, *(ex.Cell("walled-maze-10", a, False).random_range for a in extra)} - {None})
+    known = [*PAPER_AGENTS, *(f"explore-count-random-{r}" for r in ranges), *ex.PPO_AGENTS]
+    return known + sorted(set(extra) - set(known))
+
+
+def cell_row(doc: dict, root: str) -> dict:
+    """The frame row of one loaded result document."""
+    cell, s, prov = doc["cell"], doc["summary"], doc.get("provenance", {})
+    runs = int(s["runs"])
+    first = s["first_solve_run"]
+    detail = doc["runs_detail"]
+    draws = pd.NA
+    if detail and all("draws" in r for r in detail):
+        draws = int(sum(r["draws"] for r in detail))
+    row = dict(
+        cell_id=cell["id"],
+        root=root,
+        fidelity=doc["fidelity"],
+        env=cell["env"],
+        **env_fields(cell["env"]),
+        agent=cell["agent"],
+        **agent_fields(cell["agent"]),
+        replay=bool(cell["replay"]),
+        trial=int(cell["trial"]),
+        runs=runs,
+        solve_count=int(s["solve_count"]),
+        solve_rate=s["solve_count"] / runs,
+        first_solve_run=pd.NA if first is None else int(first),
+        first_solve_run_budget=runs if first is None else int(first),
+        first_solve_memory=pd.NA if s["first_solve_memory"] is None else int(s["first_solve_memory"]),
+        steps_avg=_float(s["steps_avg"]),
+        steps_min=_float(s["steps_min"]),
+        steps_max=_float(s["steps_max"]),
+        random_draws=draws,
+        seed_invariant=pd.NA if draws is pd.NA else draws == 0,
+        cpu_seconds=_float(prov.get("cpu_seconds")),
+        wall_seconds=_float(prov.get("wall_seconds")),
+        code_hash=prov.get("code_hash"),
+    )
+    return row
+
+
+def _float(x) -> float:
+    return float("nan") if x is None else float(x)
+
+
+def result_files(root: str | os.PathLike) -> list[tuple[Path, str]]:
+    """``(path, cell id)`` of every result JSON under ``root``, sorted by cell id."""
+    root = Path(root)
+    files = [(p, p.relative_to(root).with_suffix("").as_posix()) for p in root.glob("**/*.json")]
+    return sorted(files, key=lambda pc: pc[1])
+
+
+def _typed(rows: list[dict]) -> pd.DataFrame:
+    df = pd.DataFrame(rows, columns=list(COLUMNS))
+    envs = env_order(df["env_base"].unique())
+    agents = agent_order(df["agent"].unique())
+    for col, dtype in COLUMNS.items():
+        if col == "env_base":
+            df[col] = pd.Categorical(df[col], categories=envs, ordered=True)
+        elif col == "agent":
+            df[col] = pd.Categorical(df[col], categories=agents, ordered=True)
+        elif col == "env_family":
+            df[col] = pd.Categorical(df[col], categories=list(ENV_FAMILIES))
+        elif col == "agent_base":
+            base = list(dict.fromkeys(agent_fields(a)["agent_base"] for a in agents))
+            df[col] = pd.Categorical(df[col], categories=base)
+        elif col == "fidelity":
+            df[col] = pd.Categorical(df[col], categories=sorted(df[col].unique()))
+        elif col == "seed_invariant":
+            df[col] = pd.array(df[col].tolist(), dtype="boolean")
+        elif col == "random_range" or dtype == "Int64":
+            df[col] = pd.array([pd.NA if v is pd.NA or v is None else int(v) for v in df[col]], dtype="Int64")
+        else:
+            df[col] = df[col].astype(dtype)
+    return df
+
+
+def load_frame(root: str | os.PathLike = "results") -> pd.DataFrame:
+    """One row per result JSON under ``root`` (recursive), validated against its path's cell id.
+
+    Columns and dtypes: :data:`COLUMNS`.  Rows are sorted by ``cell_id``.
+    """
+    rows = [cell_row(load_result(path, cid), str(root)) for path, cid in result_files(root)]
+    return _typed(rows)
+
+
+def load_frames(roots: Iterable[str | os.PathLike]) -> pd.DataFrame:
+    """:func:`load_frame` of several results folders, concatenated (``root`` tells them apart)."""
+    rows = [cell_row(load_result(p, cid), str(root)) for root in roots for p, cid in result_files(root)]
+    return _typed(rows)
+
+
+def load_runs(root: str | os.PathLike = "results", cells: Iterable[str] | None = None) -> pd.DataFrame:
+    """One row per run: ``cell_id``, ``env``, ``agent``, ``replay``, ``trial``, ``run`` (1-based),
+    ``solved``, ``steps``, ``memory`` (Int64) and ``cumulative_solves``, from ``runs_detail``.
+
+    ``cells``: restrict to these cell ids (missing ones are skipped).
+    """
+    root = Path(root)
+    pairs = result_files(root) if cells is None else [(root / f"{c}.json", c) for c in cells]
+    rows = []
+    for path, cid in pairs:
+        if not path.exists():
+            continue
+        doc = load_result(path, cid)
+        c = doc["cell"]
+        solves = 0
+        for i, r in enumerate(doc["runs_detail"]):
+            solves += bool(r["solved"])
+            rows.append(
+                dict(
+                    cell_id=cid,
+                    env=c["env"],
+                    agent=c["agent"],
+                    replay=bool(c["replay"]),
+                    trial=int(c["trial"]),
+                    run=i + 1,
+                    solved=bool(r["solved"]),
+                    steps=int(r["steps"]),
+                    memory=r.get("memory"),
+                    cumulative_solves=solves,
+                )
+            )
+    df = pd.DataFrame(
+        rows,
+        columns=["cell_id", "env", "agent", "replay", "trial", "run", "solved", "steps", "memory", "cumulative_solves"],
+    )
+    df["memory"] = pd.array([pd.NA if v is None else int(v) for v in df["memory"]], dtype="Int64")
+    return df
+
+
+def write_cells_csv(root: str | os.PathLike, out: str | os.PathLike) -> pd.DataFrame:
+    """``paper_tables/cells.csv``: :func:`load_frame` sorted by cell id, repr-exact floats, no index."""
+    from gdir.tables import write_text_atomic
+
+    df = load_frame(root).sort_values("cell_id", kind="stable")
+    write_text_atomic(out, df.to_csv(index=False, lineterminator="\n"))
+    return df

@@ -1,0 +1,15 @@
+# The results frame (gdir.frame): every cached result as one row of paper_tables/cells.csv.
+
+
+rule cells_csv:
+    output:
+        "paper_tables/cells.csv",
+    input:
+        results=sorted(str(p) for p in Path("results").glob("**/*.json")),
+        code=["gdir/frame.py", "gdir/results.py"],
+    conda:
+        "../envs/gdir.yaml"
+    log:
+        "logs/cells_csv.log",
+    shell:
+        "gdir frame --results results --out {output} > {log} 2>&1"
