@@ -45,11 +45,11 @@ def median_times(cmd: list[str], repeats: int) -> tuple[float, float]:
 
 
 def _cell_cpu(cell_id: str) -> tuple[str, float]:
-    from gdir.evaluate import run_cell
+    from gdir.compute import compute_cell
     from gdir.experiments import parse_cell
 
     t = time.process_time()
-    run_cell(parse_cell(cell_id))
+    compute_cell(parse_cell(cell_id))
     return cell_id, time.process_time() - t
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from gdir.envs import EnvIdError, parse_env_id
+from gdir.envs import EnvIdError, parse_env_id, split_instance
 
 TABULAR_AGENTS = ("random", "td-train", "td-test", "q-train", "q-test")
 GO_EXPLORE_AGENTS = (
@@ -157,7 +157,8 @@ def cell_modules(cell: Cell) -> tuple[str, ...]:
     """Source files (relative to the repository root) whose content a cell's result depends on."""
     family, _ = parse_env_id(cell.env)
     common = _PPO_COMMON if cell.family == "ppo" else _COMMON_MODULES
-    return common + _ENV_MODULES[family] + _AGENT_MODULES[cell.family]
+    instance = ("gdir/envs/instances.py",) if family != "maze" and split_instance(cell.env)[1] != 1 else ()
+    return common + _ENV_MODULES[family] + instance + _AGENT_MODULES[cell.family]
 
 
 def code_hash(cell: Cell, root=None) -> str:

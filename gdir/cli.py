@@ -39,7 +39,7 @@ def cmd_run(args) -> int:
     import os
     from pathlib import Path
 
-    from gdir.evaluate import timed_run_cell
+    from gdir.compute import timed_compute_cell
     from gdir.results import SUMMARY_KEYS, result_path, write_json_atomic
 
     out = args.out or str(result_path("results", cell.id))
@@ -51,7 +51,7 @@ def cmd_run(args) -> int:
             return _fail(f"--out {out!r}: cannot create directory {str(parent)!r} ({exc.strerror or exc})")
         if not os.access(parent, os.W_OK) or Path(out).is_dir():
             return _fail(f"--out {out!r}: not a writable file path")
-    doc = timed_run_cell(cell, fidelity)
+    doc = timed_compute_cell(cell, fidelity)
     if out != "-":
         try:
             write_json_atomic(out, doc)
@@ -114,7 +114,7 @@ def cmd_frame(args) -> int:
 def cmd_verify(args) -> int:
     """Recompute cells from scratch and compare with their cached JSON (provenance aside)."""
     from gdir.cell import code_hash
-    from gdir.evaluate import run_cell
+    from gdir.compute import compute_cell
     from gdir.experiments import CellError, all_cells, parse_cell, verification_sample
     from gdir.results import ResultError, load_result, result_path
 
@@ -131,7 +131,7 @@ def cmd_verify(args) -> int:
             print(f"FAIL {cell.id}: {exc}")
             bad += 1
             continue
-        fresh = run_cell(cell)
+        fresh = compute_cell(cell)
         same = all(fresh[k] == cached[k] for k in ("schema", "cell", "fidelity", "summary", "runs_detail"))
         print(f"{'ok  ' if same else 'FAIL'} {cell.id}")
         bad += not same

@@ -8,10 +8,9 @@ hippocampal replay (when on) after a run that solved.  One generator per cell, o
 
 from __future__ import annotations
 
-import time
 from collections import Counter
 
-from gdir.cell import Cell, code_hash
+from gdir.cell import Cell
 from gdir.fidelity import PAPER, Fidelity
 from gdir.intrinsic import GDIR, NONE, Intrinsic
 from gdir.rng import LegacyRandom
@@ -48,7 +47,11 @@ def random_seed(cell: Cell, run: int, fidelity: Fidelity) -> int:
 
 
 def run_episodes(env, agent, cell: Cell, rng: LegacyRandom, fidelity: Fidelity, replay: bool) -> list[dict]:
-    """Algorithm 4: ``cell.runs`` runs of ``agent`` on ``env``; one record per run."""
+    """Algorithm 4: ``cell.runs`` runs of ``agent`` on ``env``; one record per run.
+
+    A record's ``draws`` counts the generator words its run consumed: from the run's reseed
+    to the next run's (the next run's Go phase still draws from this run's stream).
+    """
     from gdir.agents.replay import hippocampal_replay
 
     repeated = getattr(env, "repeated", False)
@@ -60,6 +63,8 @@ def run_episodes(env, agent, cell: Cell, rng: LegacyRandom, fidelity: Fidelity, 
             ep, actions = agent.go(env, rng, counts)
         else:
             ep, actions = env.reset(), None
+        if records:
+            records[-1]["draws"] = rng.draws
         rng.seed(random_seed(cell, i, fidelity))
         act = agent.act
         step = ep.step
@@ -82,17 +87,21 @@ def run_episodes(env, agent, cell: Cell, rng: LegacyRandom, fidelity: Fidelity, 
             trajectory = agent.solved_trajectory()
             if trajectory is not None and (solved or not fidelity.replay_only_after_solve):
                 hippocampal_replay(agent, env, trajectory, rng, fidelity, repeated)
+    if records:
+        records[-1]["draws"] = rng.draws
     return records
 
 
 def run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
-    """Compute a cell: the result document without provenance."""
+    """Compute a tabular or Go-Explore cell: the result document without provenance.
+
+    PPO cells have their own protocol (:mod:`gdir.agents.ppo`); :func:`gdir.compute.compute_cell`
+    dispatches between the two, so that this module never imports the PPO one.
+    """
     from gdir.envs import make_env
 
     if cell.family == "ppo":
-        from gdir.agents.ppo import run_ppo_cell
-
-        return run_ppo_cell(cell)
+        raise ValueError(f"{cell.id}: a PPO cell; compute it with gdir.compute.compute_cell")
     env = make_env(cell.env)
     agent = make_agent(cell, fidelity)
     rng = LegacyRandom(0)
@@ -119,16 +128,3 @@ def cell_record(cell: Cell) -> dict:
         "trial": cell.trial,
         "runs": cell.runs,
     }
-
-
-def timed_run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
-    """:func:`run_cell` plus the provenance block."""
-    from gdir.provenance import provenance
-
-    t0 = time.perf_counter()
-    c0 = time.process_time()
-    doc = run_cell(cell, fidelity)
-    doc["provenance"] = provenance(time.perf_counter() - t0, time.process_time() - c0)
-    doc["provenance"].update(doc.pop("_timing", {}))
-    doc["provenance"]["code_hash"] = code_hash(cell)
-    return doc

@@ -33,11 +33,11 @@ TOUCHES = {
 
 
 def _run(args: tuple[str, str, str]) -> None:
-    from gdir.evaluate import run_cell
+    from gdir.compute import compute_cell
     from gdir.results import write_json_atomic
 
     cell_id, fidelity, out = args
-    write_json_atomic(out, run_cell(ex.parse_cell(cell_id), Fidelity.parse(fidelity)))
+    write_json_atomic(out, compute_cell(ex.parse_cell(cell_id), Fidelity.parse(fidelity)))
 
 
 #: The 50 random-intrinsic cells of Tables 20-24 cost most of the grid's CPU; by default they are

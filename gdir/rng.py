@@ -9,6 +9,9 @@ make (``tests/test_rng.py`` checks the equality over long mixed sequences):
 - ``randint(n)``: masked rejection on 32-bit words (no word is consumed when ``n == 1``);
 - ``rand()``: a 53-bit double from two words, ``((a >> 5) * 2**26 + (b >> 6)) / 2**53``;
 - ``choice(seq)``: ``seq[randint(len(seq))]`` (what ``RandomState.choice`` does without ``p``).
+
+:attr:`LegacyRandom.draws` counts the 32-bit words consumed since the last reseed: a run whose
+count is 0 never looked at its seed, so its outcome cannot depend on it.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ _TWO_53 = 9007199254740992.0
 class LegacyRandom:
     """A ``numpy.random.RandomState``-compatible stream owned by one evaluation."""
 
-    __slots__ = ("_bitgen", "_buf", "_pos", "_seed")
+    __slots__ = ("_bitgen", "_buf", "_pos", "_seed", "_used")
 
     def __init__(self, seed: int = 0) -> None:
         self._bitgen = None
@@ -36,8 +39,15 @@ class LegacyRandom:
         self._seed = int(seed)
         self._buf: list[int] = []
         self._pos = 0
+        self._used = 0
+
+    @property
+    def draws(self) -> int:
+        """32-bit words of the stream consumed since the last :meth:`seed`."""
+        return self._used + self._pos
 
     def _refill(self, keep: list[int]) -> list[int]:
+        self._used += self._pos  # ``keep`` holds the words not consumed yet
         if self._seed is not None:
             if self._bitgen is None:
                 import numpy as np

@@ -60,8 +60,9 @@ def test_run_prints_one_line_and_writes_the_document(tmp_path):
     assert {k: doc["summary"][k] for k in LINE_KEYS[1:]} == {k: line[k] for k in LINE_KEYS[1:]}
     assert len(doc["runs_detail"]) == 100
     for rec in doc["runs_detail"]:
-        assert set(rec) == {"solved", "steps", "memory"}
+        assert set(rec) == {"solved", "steps", "memory", "draws"}
         assert isinstance(rec["solved"], bool) and isinstance(rec["steps"], int)
+        assert rec["draws"] == 0  # Explore-Count GDIR on Nim breaks no tie at random: seed-invariant
     assert isinstance(doc["provenance"], dict) and "wall_seconds" in doc["provenance"]
     # Table 27 (Nim 11), Explore-Count GDIR: 100/100, first solve run 1, memory 7, 3 steps
     assert line["solve_count"] == 100 and line["first_solve_run"] == 1 and line["first_solve_memory"] == 7

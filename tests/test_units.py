@@ -28,7 +28,12 @@ from gdir.fidelity import PAPER, Fidelity
 from gdir.intrinsic import GDIR, NONE
 from gdir.rng import LegacyRandom
 
-R, I, MOVES, SEL, VIS, TRAJ, ORDER = range(7)
+
+
+def head(entry) -> list:
+    """The first five archive fields, in the order of Eq. 1's arguments."""
+    return [entry.reward, entry.intrinsic, entry.moves, entry.selected, entry.visits]
+
 LEFT, RIGHT, UP, DOWN = 0, 1, 2, 3
 SIXTH = 1 / 6
 
@@ -170,14 +175,14 @@ def test_count_call_at_2_2(maze, variant):
     assert a == RIGHT
     assert agent.memory_size() == 4
     cur = agent.index[10]
-    assert cur[:5] == [0, 0.99 * -SIXTH, 4, 0, 1]
-    assert to_list(cur[TRAJ]) == TO_10
-    assert agent.index[9][:5] == [0, -0.5, 5, 0, 0]
-    assert agent.index[11][:5] == [0, -SIXTH, 5, 0, 0]
-    assert agent.index[14][:5] == [0, -SIXTH, 5, 0, 0]
+    assert head(cur) == [0, 0.99 * -SIXTH, 4, 0, 1]
+    assert to_list(cur.trajectory) == TO_10
+    assert head(agent.index[9]) == [0, -0.5, 5, 0, 0]
+    assert head(agent.index[11]) == [0, -SIXTH, 5, 0, 0]
+    assert head(agent.index[14]) == [0, -SIXTH, 5, 0, 0]
     for key, action in ((9, LEFT), (11, RIGHT), (14, DOWN)):
-        assert to_list(agent.index[key][TRAJ]) == TO_10 + [action]
-    assert [e[ORDER] for e in agent.entries] == [0, 1, 2, 3]
+        assert to_list(agent.index[key].trajectory) == TO_10 + [action]
+    assert [e.order for e in agent.entries] == [0, 1, 2, 3]
     assert [k for k in agent.index] == [10, 9, 11, 14]  # insertion order: current, then canonical
 
     # Step right to (2,3) at step 5 and call again: its entry exists (visits 0 -> 1); next
@@ -185,23 +190,23 @@ def test_count_call_at_2_2(maze, variant):
     # Best next intrinsic is the door's 0 -> I(2,3) = 0; best score is the door -> down.
     ep11 = at(maze, TO_10 + [RIGHT])
     assert agent.act(ep11, from_list(TO_10 + [RIGHT]), None, False, LegacyRandom(0)) == DOWN
-    assert agent.index[11][:5] == [0, 0.0, 5, 0, 1]
-    assert agent.index[15][:5] == [1, 0.0, 6, 0, 0]
-    assert agent.index[10][MOVES] == 4
+    assert head(agent.index[11]) == [0, 0.0, 5, 0, 1]
+    assert head(agent.index[15]) == [1, 0.0, 6, 0, 0]
+    assert agent.index[10].moves == 4
     assert agent.solved_trajectory() == TO_10 + [RIGHT, DOWN]
 
     # Back at (2,2): visits 2.  Now (2,3) has I = 0 and one visit: score 0 + sqrt(5) - 100;
     # (3,2) still scores 0.569 -> down.  I(2,2) = 0.99 * max(-0.5, 0, -1/6) = 0.
     assert agent.act(ep, from_list(TO_10), None, False, LegacyRandom(0)) == DOWN
-    assert agent.index[10][:5] == [0, 0.0, 4, 0, 2]
+    assert head(agent.index[10]) == [0, 0.0, 4, 0, 2]
 
 
 def scenario_selected(fidelity: Fidelity, maze) -> int:
     agent = GoExploreAgent("explore-count", GDIR, fidelity)
     ep = at(maze, TO_10)
     agent.act(ep, from_list(TO_10), None, False, LegacyRandom(0))
-    agent.index[11][VIS] = 1  # (2,3): score 0.569 - 100
-    agent.index[14][SEL] = 4  # (3,2): selected 4 times in Go phases
+    agent.index[11].visits = 1  # (2,3): score 0.569 - 100
+    agent.index[14].selected = 4  # (3,2): selected 4 times in Go phases
     return agent.act(ep, from_list(TO_10), None, False, LegacyRandom(0))
 
 
@@ -216,15 +221,15 @@ def test_shorter_path_resets_moves_counts_and_trajectory(maze):
     agent = GoExploreAgent("explore-count", GDIR)
     long_way = [DOWN, DOWN, DOWN, RIGHT, RIGHT, UP]  # reaches (2,2) at step 6
     agent.act(at(maze, long_way), from_list(long_way), None, False, LegacyRandom(0))
-    assert agent.index[11][MOVES] == 7
-    agent.index[11][VIS] = 3
-    agent.index[11][I] = -0.25  # a stored value that the update must not touch
+    assert agent.index[11].moves == 7
+    agent.index[11].visits = 3
+    agent.index[11].intrinsic = -0.25  # a stored value that the update must not touch
     agent.act(at(maze, TO_10), from_list(TO_10), None, False, LegacyRandom(0))
     # same reward, stored moves 7 > 4 + 1: moves 5, counts 0, trajectory via the short way
-    assert agent.index[11][:5] == [0, -0.25, 5, 0, 0]
-    assert to_list(agent.index[11][TRAJ]) == TO_10 + [RIGHT]
+    assert head(agent.index[11]) == [0, -0.25, 5, 0, 0]
+    assert to_list(agent.index[11].trajectory) == TO_10 + [RIGHT]
     # the current (2,2) entry itself keeps the moves of its first visit
-    assert agent.index[10][MOVES] == 6
+    assert agent.index[10].moves == 6
 
 
 def test_higher_reward_updates_entry_and_solved_trajectory(maze):
@@ -235,7 +240,7 @@ def test_higher_reward_updates_entry_and_solved_trajectory(maze):
     path = TO_10 + [RIGHT]
     agent.act(at(maze, path), from_list(path), None, False, LegacyRandom(0))
     # reward 1 > 0: reward, moves 5 + 1, counts 0, trajectory; intrinsic unchanged (0)
-    assert agent.index[15][:5] == [1, 0.0, 6, 0, 0]
+    assert head(agent.index[15]) == [1, 0.0, 6, 0, 0]
     # the door entry (insertion order 0) is not the *last* solved entry: entry 1 stays
     assert agent.solved_trajectory() == [RIGHT, RIGHT, RIGHT]
 
@@ -246,7 +251,7 @@ def test_go_explore_returns_a_random_valid_action(maze):
     a = agent.act(at(maze, TO_10), from_list(TO_10), None, False, rng)
     assert a == (LEFT, RIGHT, DOWN)[twin.randint(3)]
     assert agent.memory_size() == 4
-    assert agent.index[10][I] == 0.99 * -SIXTH
+    assert agent.index[10].intrinsic == 0.99 * -SIXTH
     assert same_stream(rng, twin)
 
 
@@ -254,10 +259,10 @@ def test_done_state_sets_intrinsic_to_reward(maze):
     agent = GoExploreAgent("explore-count", NONE)
     assert agent.act(at(maze, TO_DOOR), from_list(TO_DOOR), None, False, LegacyRandom(0)) is None
     # visits counted before the done check [quirk]; intrinsic becomes the reward 1
-    assert agent.index[15][:5] == [1, 1, 6, 0, 1]
+    assert head(agent.index[15]) == [1, 1, 6, 0, 1]
     clean = GoExploreAgent("explore-count", NONE, Fidelity.parse("paper-without:visit_before_done_check"))
     clean.act(at(maze, TO_DOOR), from_list(TO_DOOR), None, False, LegacyRandom(0))
-    assert clean.index[15][:5] == [1, 1, 6, 0, 0]
+    assert head(clean.index[15]) == [1, 1, 6, 0, 0]
 
 
 # --- The Go phase (Algorithm 2 as run) ----------------------------------------------------------------
@@ -275,14 +280,14 @@ def go_archive(fidelity: Fidelity) -> GoExploreAgent:
     ]
     for k, (rew, intr, moves, sel, vis) in enumerate(rows):
         e = agent._add(100 + k, rew, intr, moves, None)
-        e[SEL], e[VIS] = sel, vis
+        e.selected, e.visits = sel, vis
     return agent
 
 
 def test_go_phase_choice_paper():
     agent = go_archive(PAPER)
     assert agent.choose_go_entry() == 1
-    agent.entries[1][SEL] += 1  # -3 - 100 = -103: now entry 3 is the first maximum
+    agent.entries[1].selected += 1  # -3 - 100 = -103: now entry 3 is the first maximum
     assert agent.choose_go_entry() == 3
 
 
@@ -300,7 +305,7 @@ def test_go_phase_only_solved_entries():
 
 def test_go_phase_scores_match_selection_score():
     agent = go_archive(Fidelity.parse("paper-without:go_excludes_solved"))
-    scores = [selection_score(*e[:5]) for e in agent.entries]
+    scores = [selection_score(*head(e)) for e in agent.entries]
     assert scores == [-110.0, -3.0, -99.0, -3.0, 1013.0]
 
 
@@ -313,7 +318,7 @@ def test_go_replays_the_chosen_entry(maze):
     ep, trajectory = agent.go(maze, rng, None)
     assert (ep.node, ep.steps, ep.reward, ep.done) == (11, 5, 0, False)
     assert to_list(trajectory) == TO_10 + [RIGHT]
-    assert agent.index[11][SEL] == 1
+    assert agent.index[11].selected == 1
     assert same_stream(rng, twin)  # replaying valid actions draws nothing
     # now (2,3) scores 0.569 - 100: the next Go phase goes to (3,2)
     ep, trajectory = agent.go(maze, rng, None)
@@ -347,11 +352,11 @@ def test_hippocampal_replay_resets_counts_and_discounts_intrinsic(maze, variant,
     agent.act(ep, actions, None, False, rng)
     assert ep.reward == 1
     for node in SOLVE_NODES:
-        agent.index[node][SEL] = 3
-        assert agent.index[node][VIS] == 1
+        agent.index[node].selected = 3
+        assert agent.index[node].visits == 1
     # before replay, only the door and its predecessor know about the reward
-    assert agent.index[15][I] == 1  # the final call on the door writes its reward
-    assert agent.index[11][I] == 0.0  # 0.99 * the door's stored value (0) at that call
+    assert agent.index[15].intrinsic == 1  # the final call on the door writes its reward
+    assert agent.index[11].intrinsic == 0.0  # 0.99 * the door's stored value (0) at that call
 
     hippocampal_replay(agent, maze, SOLVE, rng, PAPER, False)
 
@@ -361,11 +366,11 @@ def test_hippocampal_replay_resets_counts_and_discounts_intrinsic(maze, variant,
     expected = 1.0
     for k, node in enumerate(reversed(SOLVE_NODES)):
         e = agent.index[node]
-        assert (e[SEL], e[VIS]) == (0, 0), f"node {node}"
-        assert e[I] == expected, f"node {node}: {k} steps before the door"
+        assert (e.selected, e.visits) == (0, 0), f"node {node}"
+        assert e.intrinsic == expected, f"node {node}: {k} steps before the door"
         expected = 0.99 * expected
-    assert agent.index[0][I] == 0.99 * (0.99 * (0.99 * (0.99 * (0.99 * 0.99))))
-    assert agent.index[0][I] == pytest.approx(0.99**6)
+    assert agent.index[0].intrinsic == 0.99 * (0.99 * (0.99 * (0.99 * (0.99 * 0.99))))
+    assert agent.index[0].intrinsic == pytest.approx(0.99**6)
 
 
 def test_replay_shared_lists_and_one_behind_on_a_fresh_archive(maze):
@@ -379,18 +384,18 @@ def test_replay_shared_lists_and_one_behind_on_a_fresh_archive(maze):
     """
     agent = GoExploreAgent("explore-count", GDIR)
     hippocampal_replay(agent, maze, SOLVE, LegacyRandom(0), PAPER, False)
-    assert to_list(agent.index[10][TRAJ]) == [RIGHT, RIGHT, RIGHT, DOWN, LEFT]
-    assert to_list(agent.index[4][TRAJ]) == SOLVE + [DOWN]
-    assert agent.index[4][MOVES] == 1
-    assert to_list(agent.index[15][TRAJ]) == [RIGHT, RIGHT, RIGHT, DOWN, DOWN]  # one behind too
+    assert to_list(agent.index[10].trajectory) == [RIGHT, RIGHT, RIGHT, DOWN, LEFT]
+    assert to_list(agent.index[4].trajectory) == SOLVE + [DOWN]
+    assert agent.index[4].moves == 1
+    assert to_list(agent.index[15].trajectory) == [RIGHT, RIGHT, RIGHT, DOWN, DOWN]  # one behind too
 
     fixed = GoExploreAgent(
         "explore-count", GDIR, Fidelity.parse("paper-without:preplay_one_behind,replay_shared_lists")
     )
     hippocampal_replay(fixed, maze, SOLVE, LegacyRandom(0), fixed.fidelity, False)
-    assert to_list(fixed.index[10][TRAJ]) == [RIGHT, RIGHT, RIGHT, DOWN, DOWN, LEFT]
-    assert to_list(fixed.index[4][TRAJ]) == [DOWN]
-    assert to_list(fixed.index[15][TRAJ]) == SOLVE
+    assert to_list(fixed.index[10].trajectory) == [RIGHT, RIGHT, RIGHT, DOWN, DOWN, LEFT]
+    assert to_list(fixed.index[4].trajectory) == [DOWN]
+    assert to_list(fixed.index[15].trajectory) == SOLVE
 
 
 # --- Explore-Count's in-loop intrinsic write (a self-loop) ----------------------------------------
@@ -436,8 +441,8 @@ def test_intrinsic_write_with_a_self_loop(variant, fidelity, expected):
     env = SelfLoop()
     agent = GoExploreAgent(variant, GDIR, Fidelity.parse(fidelity))
     a = agent.act(env.reset(), None, None, False, LegacyRandom(0))
-    assert agent.index[0][I] == expected
+    assert agent.index[0].intrinsic == expected
     # scores: node 1 -> 10*(-0.5) + sqrt(1) = -4; node 0 itself -> about 10*I - 100 (one visit)
     assert a == 0
-    assert agent.index[0][VIS] == 1
-    assert agent.index[1][:5] == [0, -0.5, 1, 0, 0]
+    assert agent.index[0].visits == 1
+    assert head(agent.index[1]) == [0, -0.5, 1, 0, 0]

@@ -1,8 +1,8 @@
 """Go-Explore, Go-Explore-Count and Explore-Count (Section 3, Algorithms 1 and 2, Eq. 1).
 
-The archive ("memory") keeps, per state key: the extrinsic reward, the intrinsic value, the
-moves to reach it, the selection count (Go phase), the visit count (Explore phase) and the
-action trajectory.  It is stored as parallel lists indexed by insertion order; the Go phase
+The archive ("memory") keeps, per state key, an :class:`Entry`: the extrinsic reward, the
+intrinsic value, the moves to reach it, the selection count (Go phase), the visit count
+(Explore phase) and the action trajectory.  Entries are kept in insertion order; the Go phase
 scores all entries at once with numpy (same operations, same order, same floats).
 
 The behaviour is Algorithm 1 *as run* by the authors (``reference-semantics.md``); each
@@ -29,6 +29,41 @@ VARIANTS = ("go-explore", "go-explore-count", "explore-count")
 def selection_score(reward: float, intrinsic: float, moves: int, selected: int, visits: int) -> float:
     """Eq. 1 as run: ``1000*R + 10*I + sqrt(moves) - 100*sqrt(selected + visits)``."""
     return ALPHA * reward + BETA * intrinsic + KAPPA * sqrt(moves) - GAMMA * sqrt(selected + visits)
+
+
+class Entry:
+    """One archive cell (Algorithm 1's memory entry), with named slots.
+
+    A ``__slots__`` class: reading and updating its attributes costs what list indexing does
+    on CPython 3.11, and the hot loop of :meth:`GoExploreAgent.act` reads them at every step.
+    """
+
+    __slots__ = ("reward", "intrinsic", "moves", "selected", "visits", "trajectory", "order", "sqrt_moves")
+
+    def __init__(self, reward, intrinsic, moves, trajectory, order) -> None:
+        self.reward = reward
+        """Extrinsic reward of the state (1 at the goal)."""
+        self.intrinsic = intrinsic
+        """Intrinsic value: GDIR (or random, or 0) at creation, then the discounted best next value."""
+        self.moves = moves
+        """Fewest moves known to reach the state (the trajectory's length)."""
+        self.selected = 0
+        """Times the Go phase chose this entry (Algorithm 2)."""
+        self.visits = 0
+        """Times the explore loop visited this entry."""
+        self.trajectory = trajectory
+        """Actions that reach the state (a persistent linked list, :mod:`gdir.agents.trajectory`)."""
+        self.order = order
+        """Insertion order (the entry's index in :attr:`GoExploreAgent.entries`)."""
+        self.sqrt_moves = sqrt(moves)
+        """``sqrt(moves)``, kept beside ``moves``: Eq. 1 reads it at every step."""
+
+    def improve(self, moves: int, trajectory) -> None:
+        """A shorter (or more rewarding) way in: new moves and trajectory, counts reset."""
+        self.moves = moves
+        self.sqrt_moves = sqrt(moves)
+        self.selected = self.visits = 0
+        self.trajectory = trajectory
 
 
 class GoExploreAgent:
@@ -59,35 +94,31 @@ class GoExploreAgent:
             self.random_policy,
         )
         self.index: dict = {}
-        self.entries: list[list] = []
+        self.entries: list[Entry] = []
         self.last_solved = -1
 
     # --- archive --------------------------------------------------------------------------
     def memory_size(self) -> int:
         return len(self.entries)
 
-    def _add(self, key, reward, intrinsic, moves, actions) -> list:
-        """A new entry ``[reward, intrinsic, moves, selected, visits, trajectory, order, sqrt(moves)]``."""
-        entry = [reward, intrinsic, moves, 0, 0, actions, len(self.entries), sqrt(moves)]
+    def _add(self, key, reward, intrinsic, moves, actions) -> Entry:
+        """A new entry for ``key``, appended in insertion order."""
+        entry = Entry(reward, intrinsic, moves, actions, len(self.entries))
         self.index[key] = entry
         self.entries.append(entry)
         if reward == 1:
-            self.last_solved = entry[6]
+            self.last_solved = entry.order
         return entry
 
     def solved_trajectory(self) -> list[int] | None:
         """Actions of the last entry (insertion order) whose reward is 1, or None."""
         if self.last_solved < 0:
             return None
-        return to_list(self.entries[self.last_solved][5])
+        return to_list(self.entries[self.last_solved].trajectory)
 
     # --- Algorithm 1 ----------------------------------------------------------------------
     def act(self, ep, actions: Trajectory, counts: Counter | None, replay: bool, rng):
-        """One agent call on episode ``ep`` (never mutated); returns the action to take.
-
-        Entry fields: 0 reward, 1 intrinsic, 2 moves, 3 selected, 4 visits, 5 trajectory,
-        6 insertion order, 7 sqrt(moves) (kept with moves: the score reads it at every step).
-        """
+        """One agent call on episode ``ep`` (never mutated); returns the action to take."""
         random_kind, gdir_kind, visit_first, with_selected, fresh, inloop, random_policy = self._flags
         if random_kind:  # drawn at every call, used only for a new entry
             intr = self.intrinsic
@@ -106,13 +137,13 @@ class GoExploreAgent:
         done = ep.done
         if visit_first or not done:
             if replay:
-                cur[4] = 0
-                cur[3] = 0
+                cur.visits = 0
+                cur.selected = 0
             else:
-                cur[4] += 1
+                cur.visits += 1
         if done:
             if ep.reward > 0:
-                cur[1] = ep.reward
+                cur.intrinsic = ep.reward
             return None
 
         moves = ep.steps + 1
@@ -136,21 +167,15 @@ class GoExploreAgent:
                     ival = 0.0
                 e = self._add(nkey, nrew, ival, moves, (actions, a))
             else:
-                r = e[0]
+                r = e.reward
                 if nrew == r:
-                    if e[2] > moves:
-                        e[2] = moves
-                        e[7] = sqrt(moves)
-                        e[3] = e[4] = 0
-                        e[5] = (actions, a)
+                    if e.moves > moves:
+                        e.improve(moves, (actions, a))
                 elif nrew > r:
-                    e[0] = nrew
-                    e[2] = moves
-                    e[7] = sqrt(moves)
-                    e[3] = e[4] = 0
-                    e[5] = (actions, a)
-                    if nrew == 1 and e[6] > self.last_solved:
-                        self.last_solved = e[6]
+                    e.reward = nrew
+                    e.improve(moves, (actions, a))
+                    if nrew == 1 and e.order > self.last_solved:
+                        self.last_solved = e.order
                 if fresh:
                     if gdir_kind:
                         ival = ngdir
@@ -159,18 +184,23 @@ class GoExploreAgent:
                     else:
                         ival = 0.0
                 else:
-                    ival = e[1]
+                    ival = e.intrinsic
             if ival > best_i:
                 best_i = ival
             if score_next:
-                sc = 1000 * e[0] + 10 * e[1] + e[7] - 100 * sqrt(e[4] + e[3] if with_selected else e[4])
+                sc = (
+                    1000 * e.reward
+                    + 10 * e.intrinsic
+                    + e.sqrt_moves
+                    - 100 * sqrt(e.visits + e.selected if with_selected else e.visits)
+                )
                 if sc > best_s:
                     best_s = sc
                     best_a = a
             if inloop:
-                cur[1] = DISCOUNT * best_i
+                cur.intrinsic = DISCOUNT * best_i
         if outcomes and not inloop:
-            cur[1] = DISCOUNT * best_i
+            cur.intrinsic = DISCOUNT * best_i
         if self.random_policy:
             if not outcomes:
                 return None
@@ -184,7 +214,9 @@ class GoExploreAgent:
 
         if not self.entries:
             return -1
-        table = np.array([e[:5] for e in self.entries], dtype=np.float64)
+        table = np.array(
+            [(e.reward, e.intrinsic, e.moves, e.selected, e.visits) for e in self.entries], dtype=np.float64
+        )
         R = table[:, 0]
         scores = 1000 * R + 10 * table[:, 1] + np.sqrt(table[:, 2]) - 100 * np.sqrt(table[:, 3] + table[:, 4])
         if self.fidelity.go_excludes_solved:
@@ -205,10 +237,10 @@ class GoExploreAgent:
         if idx < 0:
             return ep, None
         entry = self.entries[idx]
-        trajectory = entry[5]
+        trajectory = entry.trajectory
         for a in to_list(trajectory):
             if counts is not None:
                 counts[ep.key] += 1
             ep.step(a, rng)
-        entry[3] += 1
+        entry.selected += 1
         return ep, trajectory

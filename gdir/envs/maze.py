@@ -87,12 +87,19 @@ class Maze(Graph):
 
 
 class UnwalledMaze(Maze):
-    """Unwalled Maze: ``N*N//10`` bricks placed uniformly at random (generator seeded with 1)."""
+    """Unwalled Maze: ``N*N//10`` bricks placed uniformly at random (generator seeded with 1).
+
+    ``layout_seed`` S != 1 draws another layout (env id ``unwalled-maze-N-lS``): same size,
+    start, door and brick count, the bricks drawn from a generator seeded with S.
+    """
 
     kind = "unwalled"
 
-    def __init__(self, n: int) -> None:
-        super().__init__(n, unwalled_bricks(n))
+    def __init__(self, n: int, layout_seed: int = 1) -> None:
+        super().__init__(n, unwalled_bricks(n, layout_seed))
+        self.layout_seed = layout_seed
+        if layout_seed != 1:
+            self.env_id = f"{self.env_id}-l{layout_seed}"
 
 
 class WalledMaze(Maze):
@@ -104,15 +111,15 @@ class WalledMaze(Maze):
         super().__init__(n, walled_bricks(n))
 
 
-def unwalled_bricks(n: int) -> frozenset[tuple[int, int]]:
+def unwalled_bricks(n: int, seed: int = 1) -> frozenset[tuple[int, int]]:
     """Bricks of the unwalled maze: each on a free cell drawn by ``randint(#free)``.
 
     Free cells are enumerated row by row, excluding bricks, the start and the door, and
-    re-enumerated after each brick; the generator is ``RandomState(1)``.
+    re-enumerated after each brick; the generator is ``RandomState(seed)`` (the paper: 1).
     """
     from gdir.rng import LegacyRandom
 
-    rng = LegacyRandom(1)
+    rng = LegacyRandom(seed)
     free = [(r, c) for r in range(n) for c in range(n) if (r, c) not in ((0, 0), (n - 1, n - 1))]
     bricks = []
     for _ in range(n * n // 10):
