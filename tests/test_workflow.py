@@ -1,11 +1,18 @@
-"""The Snakemake DAG: a fresh checkout plans no cell job; editing a module plans exactly its cells."""
+"""The Snakemake DAG: the default profile is read; cells are stale by content (code hash), not
+by modification time; PPO sets cannot be forced; one table plans only its cells.
+
+Every planning test sets file times explicitly (os.utime) instead of inheriting them from the
+checkout: sources newer than results is the worst case for a workflow that compares times.
+"""
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -15,6 +22,7 @@ from gdir import experiments as ex
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+PROJECT = ("Snakefile", "workflow", "profiles", "gdir", "results", "paper_tables")
 
 
 @pytest.fixture(autouse=True)
@@ -23,38 +31,103 @@ def _snakemake():
 
 
 def _results_complete() -> bool:
-    return all((ROOT / "results" / f"{c.id}.json").exists() for c in ex.discrete_cells() + ex.continuous_cells())
+    return all((ROOT / "results" / f"{c.id}.json").exists() for c in ex.all_cells())
+
+
+def _set_times(root: Path, base: float, *dirs: str) -> None:
+    for name in dirs:
+        for p in (root / name).rglob("*"):
+            os.utime(p, (base, base))
 
 
 def _copy_project(dst: Path) -> Path:
-    for name in ("Snakefile", "workflow", "gdir", "results", "paper_tables"):
+    for name in PROJECT:
         src = ROOT / name
         if src.is_dir():
-            shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__", ".locks"))
+            shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__", ".locks", ".*.tmp"))
         else:
             shutil.copy2(src, dst / name)
+    # Results oldest, then every source file, then the rendered tables.
+    t0 = time.time() - 3600
+    _set_times(dst, t0, "results")
+    _set_times(dst, t0 + 100, "gdir", "workflow", "profiles")
+    _set_times(dst, t0 + 200, "paper_tables")
     return dst
 
 
-def _planned(cwd: Path, *targets: str) -> dict[str, int]:
-    env = {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
-    out = subprocess.run([SNAKEMAKE, "-n", *targets], cwd=cwd, capture_output=True, text=True, env=env, check=False)
+def _env(cwd: Path) -> dict[str, str]:
+    return {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
+
+
+def _dry_run(cwd: Path, *args: str) -> str:
+    out = subprocess.run([SNAKEMAKE, "-n", *args], cwd=cwd, capture_output=True, text=True, env=_env(cwd), check=False)
     assert out.returncode == 0, out.stdout + out.stderr
+    return out.stdout + out.stderr
+
+
+def _counts(text: str) -> dict[str, int]:
     counts = {}
-    for line in (out.stdout + out.stderr).splitlines():
+    for line in text.splitlines():
         m = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
         if m:
             counts[m.group(1)] = int(m.group(2))
     return counts
 
 
+def _planned_cells(text: str) -> set[str]:
+    return set(re.findall(r"wildcards: cell=(\S+)", text))
+
+
+def _planned(cwd: Path, *args: str) -> dict[str, int]:
+    return _counts(_dry_run(cwd, *args))
+
+
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    require(_results_complete(), f"a committed result of every non-PPO cell under {ROOT / 'results'}")
+    require(_results_complete(), f"a committed result of every cell (PPO sets too) under {ROOT / 'results'}")
     return _copy_project(tmp_path_factory.mktemp("project"))
 
 
-def test_fresh_checkout_plans_no_cell_job(project):
+# --- the default profile (issue 9 item 4) -----------------------------------------------------
+
+
+def test_the_default_profile_sits_where_snakemake_reads_it():
+    profile = ROOT / "profiles" / "default" / "config.yaml"
+    assert profile.exists()
+    text = profile.read_text()
+    assert re.search(r"^cores: 2$", text, re.M)
+    assert re.search(r"^rerun-incomplete: true$", text, re.M)
+    assert not (ROOT / "workflow" / "profiles" / "default").exists()  # a dead copy would mislead
+
+
+# --- invalidation by content (issue 12 item 5) --------------------------------------------------
+
+
+def test_sources_newer_than_results_plan_no_cell_job(project):
+    # Every source file newer than every result (a fresh clone in the worst order), and
+    # go_explore.py touched last: nothing to recompute.
+    later = time.time()
+    os.utime(project / "gdir" / "agents" / "go_explore.py", (later, later))
+    out = _dry_run(project, "all")
+    assert "Using workflow specific profile profiles/default" in out  # and it says so
+    assert _counts(out).get("cell", 0) == 0
+
+
+def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
+    module = project / "gdir" / "agents" / "go_explore.py"
+    original = module.read_bytes()
+    module.write_bytes(original.replace(b"\n", b"\n#", 1))  # one character
+    try:
+        out = _dry_run(project, "all")
+    finally:
+        module.write_bytes(original)
+    go_explore = {"go-explore", "go-explore-gdir", "go-explore-count", "go-explore-count-gdir", "explore-count"}
+    go_explore |= {"explore-count-gdir"} | {f"explore-count-random-{r}" for r in (1, 5, 10, 20, 50)}
+    expected = {c.id for c in ex.discrete_cells() + ex.continuous_cells() if c.agent in go_explore}
+    assert len(expected) == 200
+    assert _planned_cells(out) == expected
+    assert _counts(out).get("cell") == 200
+    # Restored content: up to date again, whatever the file's time.
     assert _planned(project, "all").get("cell", 0) == 0
 
 
@@ -63,11 +136,64 @@ def test_editing_an_environment_module_plans_exactly_its_cells(project):
     original = hanoi.read_text()
     hanoi.write_text(original + "\n# an edit\n")
     try:
-        planned = _planned(project, "all")
+        out = _dry_run(project, "all")
     finally:
         hanoi.write_text(original)
-    hanoi_cells = [c for c in ex.all_cells() if c.env.startswith("hanoi-")]
-    assert planned.get("cell") == len(hanoi_cells) == 22
+    hanoi_cells = {c.id for c in ex.all_cells() if c.env.startswith("hanoi-")}
+    assert len(hanoi_cells) == 22
+    assert _planned_cells(out) == hanoi_cells
+
+
+def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp_path):
+    project = _copy_project(tmp_path)
+    cell = "nim-11/go-explore/replay/trial-0"
+    path = project / "results" / f"{cell}.json"
+    later = time.time()
+    os.utime(path, (later, later))  # a result newer than everything: still up to date
+    assert _planned(project, f"results/{cell}.json").get("cell", 0) == 0
+    text = path.read_text()
+    recorded = re.search(r'"code_hash": "([0-9a-f]{16})"', text).group(1)
+    path.write_text(text.replace(recorded, "0" * 16))  # made by other code
+    os.utime(path, (later + 10, later + 10))
+    assert _planned_cells(_dry_run(project, f"results/{cell}.json")) == {cell}
+
+
+# --- PPO sets cannot be forced (issue 9 item 5) -------------------------------------------------
+
+
+@pytest.mark.parametrize("force", [("--forcerun", "cell"), ("--forceall",)], ids=["forcerun-cell", "forceall"])
+def test_forcing_cells_plans_no_ppo_set(project, force):
+    out = _dry_run(project, "all", *force)
+    planned = _planned_cells(out)
+    assert len(planned) == len(ex.discrete_cells() + ex.continuous_cells()) == 295
+    assert not [c for c in planned if "/ppo-" in c]
+    assert "ppo_set" not in _counts(out)
+
+
+def test_ppo_sets_are_computed_only_when_asked(project):
+    # The same force with compute_ppo=true (also written as "true") does plan the sets.
+    counts = _planned(project, "paper_tables/table_39.md", "--forceall", "--config", "compute_ppo=true")
+    assert counts.get("ppo_set") == 40
+    assert counts.get("cell", 0) == 0
+
+
+def test_readme_force_commands_put_targets_first():
+    commands = re.findall(r"`(snakemake [^`]*)`", (ROOT / "README.md").read_text())
+    forced = [c for c in commands if re.search(r"(^| )(-R|--forcerun)( |$)", c)]
+    assert forced, "README shows no --forcerun command"
+    rules = set(
+        re.findall(
+            r"^(?:    )?rule (\w+):", "".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk")), re.M
+        )
+    )
+    for command in forced:
+        tokens = command.split()
+        i = max(i for i, t in enumerate(tokens) if t in ("-R", "--forcerun"))
+        after = tokens[i + 1 :]
+        assert after and all(t in rules for t in after), f"{command!r}: only rule names may follow {tokens[i]}"
+
+
+# --- one table ---------------------------------------------------------------------------------
 
 
 def test_one_table_plans_only_its_cells(tmp_path):

@@ -1,4 +1,7 @@
 # Helpers: the grid comes from gdir.experiments (one source of truth); rules stay thin.
+import json
+import os
+import time
 from pathlib import Path
 
 from gdir import experiments as ex
@@ -11,6 +14,9 @@ TAG = "" if DEFAULT else f"-{FIDELITY.replace(':', '_').replace(',', '+')}-r{RUN
 RESULTS = f"results{TAG}"
 TABLES = f"paper_tables{TAG}"
 CELL_PATTERN = r"[a-z0-9-]+/[a-z0-9-]+/(?:no-)?replay/trial-[0-9]+"
+#: Cells of rule `cell` (every agent but PPO) and of rule `ppo_set` (workflow/rules/cells.smk).
+NON_PPO_CELL_PATTERN = r"[a-z0-9-]+/(?!ppo-)[a-z0-9-]+/(?:no-)?replay/trial-[0-9]+"
+PPO_CELL_PATTERN = r"[a-z0-9-]+/ppo-[a-z]+/no-replay/trial-[0-9]+"
 TABLE_PATTERN = r"0[1-9]|[1-3][0-9]"
 
 
@@ -23,18 +29,68 @@ def result_file(cell):
     return f"{RESULTS}/{cell.id}.json"
 
 
+_HASHES = {}
+
+
+def code_hash_of(cell):
+    """gdir.cell.code_hash of a cell, computed once per set of modules."""
+    modules = ex.cell_modules(cell)
+    if modules not in _HASHES:
+        _HASHES[modules] = ex.code_hash(cell)
+    return _HASHES[modules]
+
+
 def cell_code_hash(wildcards):
     """Content hash of the gdir modules the cell depends on (gdir.cell.cell_modules)."""
-    return ex.code_hash(ex.parse_cell(wildcards.cell))
+    return code_hash_of(ex.parse_cell(wildcards.cell))
 
 
-def cell_modules_of(wildcards):
-    """The gdir source files the cell depends on (gdir.cell.cell_modules).
+def recorded_code_hash(path):
+    """provenance.code_hash of an existing result file (None if unreadable or absent)."""
+    try:
+        return json.loads(Path(path).read_bytes())["provenance"]["code_hash"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
 
-    Editing (or touching) one of them reruns exactly the cells that depend on it; on a fresh
-    clone the results are checked out after gdir/ and plan nothing.
+
+#: Stamps of code hashes whose cached results are stale (see cell_code_inputs; gitignored).
+CODE_STAMPS = "logs/code-changed"
+_STAMPED = {}
+
+
+def code_stamp(current, stale_result):
+    """logs/code-changed/<hash>: written once per Snakemake process (new content), and newer
+    than every stale result that reads it (even one with a time in the future)."""
+    stamp = Path(CODE_STAMPS) / current
+    if current not in _STAMPED:
+        stamp.parent.mkdir(parents=True, exist_ok=True)
+        # Unique content: Snakemake also compares checksums of small inputs it has seen before.
+        stamp.write_text(f"results recording another code hash than {current}; planned at {time.time_ns()}\n")
+        _STAMPED[current] = str(stamp)
+    newest = stale_result.stat().st_mtime
+    if stamp.stat().st_mtime <= newest:
+        os.utime(stamp, (newest + 1, newest + 1))
+    return _STAMPED[current]
+
+
+def cell_code_inputs(wildcards):
+    """Invalidation by content: a cell is stale when its result was made by other code.
+
+    A cell has no source files as inputs: their modification times say nothing (a checkout,
+    a branch switch or `touch` changes them, and a fresh clone writes them in any order).
+    Instead, when the result exists and its provenance.code_hash differs from the hash of the
+    modules the cell depends on now (gdir.cell.cell_modules), the cell reads a stamp written
+    while planning, newer than every result, so the cell reruns; otherwise it has no input and
+    an existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
+    long-used checkout plan the same (the default profile sets `rerun-triggers: mtime`).
     """
-    return list(ex.cell_modules(ex.parse_cell(wildcards.cell)))
+    path = Path(f"{RESULTS}/{wildcards.cell}.json")
+    if not path.exists():
+        return []
+    current = cell_code_hash(wildcards)
+    if recorded_code_hash(path) == current:
+        return []
+    return [code_stamp(current, path)]
 
 
 def cell_runtime(wildcards):
