@@ -24,6 +24,7 @@ from decimal import Decimal, InvalidOperation
 from pathlib import Path
 
 from gdir import experiments as ex
+from gdir.results import result_path
 from gdir.tables import DASH, MISSING, table_data, write_text_atomic
 
 CLASSES = ("exact", "consistent", "known deviation", "missing", "mismatch")
@@ -34,6 +35,30 @@ PPO_ROWS_TABLE3 = {"PPO (Discretized State)": "ppo-discrete", "PPO (Continuous S
 
 def cell_name(table: int, row: str, column: str) -> str:
     return f"{table}/{row}/{column}"
+
+
+def compact_files(paths) -> str:
+    """Result files in a short form: ``dir/trial-{0..9}.json`` for the trials of one cell."""
+    by_dir: dict[str, list[str]] = {}
+    for p in paths:
+        p = Path(p)
+        by_dir.setdefault(p.parent.as_posix(), []).append(p.name)
+    parts = []
+    for d, names in by_dir.items():
+        trials = [n[len("trial-") : -len(".json")] for n in names]
+        if (
+            len(names) > 1
+            and all(n.startswith("trial-") and n.endswith(".json") for n in names)
+            and all(t.isdigit() for t in trials)
+        ):
+            ks = sorted(int(t) for t in trials)
+            if ks == list(range(ks[0], ks[-1] + 1)):
+                parts.append(f"{d}/trial-{{{ks[0]}..{ks[-1]}}}.json")
+            else:
+                parts.append(f"{d}/trial-{{{','.join(map(str, ks))}}}.json")
+        else:
+            parts.extend(f"{d}/{n}" for n in names)
+    return ", ".join(parts)
 
 
 def load_published(root) -> dict[tuple[int, str, str], str]:
@@ -100,7 +125,8 @@ def ppo_row_test(published: list[str], regenerated: list[str], seed: int = 0) ->
 
 
 def classify(published: dict, results_root, ledger: dict) -> list[dict]:
-    """One record per published cell: table, row, column, published, regenerated, class."""
+    """One record per published cell: table, row, column, published, regenerated, class, and
+    ``files``, the result files the regenerated value is computed from."""
     tables = sorted({t for t, _, _ in published})
     data = {t: table_data(t, results_root) for t in tables}
     ppo_tests: dict[tuple[int, str], dict | None] = {}
@@ -117,6 +143,7 @@ def classify(published: dict, results_root, ledger: dict) -> list[dict]:
             regen = data[t].cell(row, column)
         except (KeyError, ValueError):
             regen = MISSING
+        files = [str(result_path(results_root, cid)) for cid in data[t].source(row, column)]
         test = None
         if t in ex.PPO_TABLES:
             test = ppo_tests.get((t, row))
@@ -142,6 +169,7 @@ def classify(published: dict, results_root, ledger: dict) -> list[dict]:
             rec["test"] = test
         if entry and cls == "known deviation":
             rec["cause"] = entry["cause"]
+        rec["files"] = files
         records.append(rec)
     return records
 
@@ -158,12 +186,14 @@ def gate(records: list[dict], expected: dict[str, str]) -> list[str]:
     for r in records:
         name = cell_name(r["table"], r["row"], r["column"])
         blessed = expected.get(name)
+        files = r.get("files")
+        where = f" in {compact_files(files)}" if files else ""
         if r["class"] == "mismatch":
-            failures.append(f"{name}: mismatch (published {r['published']}, regenerated {r['regenerated']})")
+            failures.append(f"{name}: mismatch (published {r['published']}, regenerated {r['regenerated']}){where}")
         elif blessed is not None and RANK[r["class"]] > RANK[blessed]:
             failures.append(
                 f"{name}: {r['class']} but blessed {blessed} "
-                f"(published {r['published']}, regenerated {r['regenerated']})"
+                f"(published {r['published']}, regenerated {r['regenerated']}){where}"
             )
     return failures
 
@@ -215,6 +245,17 @@ def render_diff_md(records: list[dict], failures: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _report_records(records: list[dict]) -> list[dict]:
+    """Records for ``diff.json``: the result files are listed for the cells that are not exact."""
+    out = []
+    for r in records:
+        r = dict(r)
+        if r["class"] == "exact" or not r["files"]:
+            del r["files"]
+        out.append(r)
+    return out
+
+
 def main(args) -> int:
     published = load_published(args.published)
     ledger = load_ledger(args.ledger)
@@ -235,7 +276,7 @@ def main(args) -> int:
     write_text_atomic(args.out_md, render_diff_md(records, failures))
     write_text_atomic(
         args.out_json,
-        json.dumps({"records": records, "failures": failures}, indent=1, sort_keys=True) + "\n",
+        json.dumps({"records": _report_records(records), "failures": failures}, indent=1, sort_keys=True) + "\n",
     )
     counts: dict[int, Counter] = defaultdict(Counter)
     for r in records:

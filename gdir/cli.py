@@ -1,6 +1,8 @@
 """Command line: ``gdir run CELL``, ``gdir cells``, ``gdir table N``, ``gdir check``, ``gdir frame``.
 
-Bad input exits with code 2 and one line naming the offending part and the valid choices.
+Bad input exits with code 2 and one line naming the offending part and the valid choices; a
+result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
+line naming the file and the broken field, never a traceback.
 """
 
 from __future__ import annotations
@@ -199,7 +201,13 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_verify)
 
     args = parser.parse_args(argv)
-    return args.func(args)
+    from gdir.results import ResultError
+
+    try:
+        return args.func(args)
+    except ResultError as exc:
+        print(f"gdir: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

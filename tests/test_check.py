@@ -17,7 +17,7 @@ import pytest
 from conftest import require, run_gdir
 
 from gdir import experiments as ex
-from gdir.check import equal_as_printed, ppo_row_test
+from gdir.check import cell_name, equal_as_printed, ppo_row_test
 
 ROOT = Path(__file__).resolve().parents[1]
 PUBLISHED = ROOT / "paper_tables" / "published"
@@ -74,7 +74,7 @@ def test_ppo_row_test_dash_counts_as_100_and_detects_a_shift():
 @pytest.fixture(scope="module")
 def base(tmp_path_factory) -> Path:
     """Results (committed copy + computed Table 14/27 cells) and a two-table published dir."""
-    from gdir.evaluate import run_cell
+    from gdir.evaluate import timed_run_cell
     from gdir.results import result_path, write_json_atomic
 
     base = tmp_path_factory.mktemp("check-base")
@@ -85,7 +85,7 @@ def base(tmp_path_factory) -> Path:
     for t in TABLES:
         for _, cell in ex.table_rows(t):
             if not result_path(results, cell.id).exists():
-                write_json_atomic(result_path(results, cell.id), run_cell(cell))
+                write_json_atomic(result_path(results, cell.id), timed_run_cell(cell))
     published = base / "published"
     published.mkdir()
     for t in TABLES:
@@ -136,11 +136,23 @@ def records(work: Path) -> dict[tuple[int, str, str], dict]:
     return {(r["table"], r["row"], r["column"]): r for r in doc["records"]}
 
 
-def tamper_result(work: Path, cid: str, key: str, value) -> None:
+def tamper_result(work: Path, cid: str, run: int, **fields) -> None:
+    """Edit one run of a result and recompute its summary: a valid file with other numbers.
+
+    In the Walled Maze 10x10 Explore-Count GDIR cell, run 0 solves in 60 steps with memory 62
+    and the other 99 runs in 34: steps=61 changes only the printed Max (the average stays
+    34.3), memory=63 only the Memory Size.
+    """
+    from gdir.summary import summarise
+
     path = work / "results" / f"{cid}.json"
     doc = json.loads(path.read_text())
-    doc["summary"][key] = value
+    doc["runs_detail"][run].update(fields)
+    doc["summary"] = summarise(doc["runs_detail"])
     path.write_text(json.dumps(doc))
+
+
+TAMPERED_FILE = f"{TAMPERED}.json"
 
 
 def write_ledger(work: Path, rows: list[tuple]) -> None:
@@ -165,19 +177,23 @@ def test_blessed_copy_passes(work):
 
 def test_tampered_result_fails_and_names_the_cell(work):
     bless(work)
-    published_min = records_published(work, 14, "Explore-Count GDIR", "Min")
-    assert published_min == "34.0"
-    tamper_result(work, TAMPERED, "steps_min", 35)
+    published_max = records_published(work, 14, "Explore-Count GDIR", "Max")
+    assert published_max == "60.0"
+    tamper_result(work, TAMPERED, 0, steps=61)
     p = gdir_check(work)
     assert p.returncode != 0
-    assert "FAIL 14/Explore-Count GDIR/Min: mismatch (published 34.0, regenerated 35.0)" in p.stdout
+    path = work / "results" / TAMPERED_FILE
+    assert f"FAIL 14/Explore-Count GDIR/Max: mismatch (published 60.0, regenerated 61.0) in {path}" in p.stdout
     assert "gate: FAIL" in p.stdout
     recs = records(work)
-    assert recs[(14, "Explore-Count GDIR", "Min")]["class"] == "mismatch"
-    assert recs[(14, "Explore-Count GDIR", "Min")]["regenerated"] == "35.0"
+    assert recs[(14, "Explore-Count GDIR", "Max")]["class"] == "mismatch"
+    assert recs[(14, "Explore-Count GDIR", "Max")]["regenerated"] == "61.0"
+    assert recs[(14, "Explore-Count GDIR", "Max")]["files"] == [str(path)]
     assert sum(r["class"] != "exact" for r in recs.values()) == 1
+    assert all("files" not in r for r in recs.values() if r["class"] == "exact")
     md = (work / "diff.md").read_text()
-    assert "| Explore-Count GDIR | Min | 34.0 | 35.0 | mismatch |  |" in md
+    assert "| Explore-Count GDIR | Max | 60.0 | 61.0 | mismatch |  |" in md
+    assert f"- 14/Explore-Count GDIR/Max: mismatch (published 60.0, regenerated 61.0) in {path}" in md
     assert "Gate: FAIL (1 failures)" in md
 
 
@@ -216,6 +232,7 @@ def test_deleted_result_is_missing_and_fails_the_blessed_gate(work):
         assert recs[(14, "Explore-Count GDIR", column)]["class"] == "missing"
         assert recs[(14, "Explore-Count GDIR", column)]["regenerated"] == "?"
         assert f"FAIL 14/Explore-Count GDIR/{column}: missing but blessed exact" in p.stdout
+        assert f"regenerated ?) in {work / 'results' / TAMPERED_FILE}" in p.stdout
     assert sum(r["class"] == "missing" for r in recs.values()) == 6
     failures = json.loads((work / "diff.json").read_text())["failures"]
     assert len(failures) == 6
@@ -226,39 +243,39 @@ def test_deleted_result_is_missing_and_fails_the_blessed_gate(work):
 
 def test_ledger_entry_turns_a_difference_into_a_known_deviation(work):
     bless(work)
-    tamper_result(work, TAMPERED, "steps_min", 35)
-    write_ledger(work, [(14, "Explore-Count GDIR", "Min", "tampered by the test", "tests/test_check.py")])
+    tamper_result(work, TAMPERED, 0, steps=61)
+    write_ledger(work, [(14, "Explore-Count GDIR", "Max", "tampered by the test", "tests/test_check.py")])
     # blessed exact: a known deviation is worse, so the gate still fails ...
     p = gdir_check(work)
     assert p.returncode != 0
-    assert "FAIL 14/Explore-Count GDIR/Min: known deviation but blessed exact" in p.stdout
-    rec = records(work)[(14, "Explore-Count GDIR", "Min")]
+    assert "FAIL 14/Explore-Count GDIR/Max: known deviation but blessed exact" in p.stdout
+    assert f"in {work / 'results' / TAMPERED_FILE}" in p.stdout
+    rec = records(work)[(14, "Explore-Count GDIR", "Max")]
     assert rec["class"] == "known deviation" and rec["cause"] == "tampered by the test"
     # ... blessed as a known deviation, it passes
     bless(work)
-    assert json.loads((work / "expected.json").read_text())["14/Explore-Count GDIR/Min"] == "known deviation"
+    assert json.loads((work / "expected.json").read_text())["14/Explore-Count GDIR/Max"] == "known deviation"
     p = gdir_check(work)
     assert p.returncode == 0, p.stdout
     assert "table 14: exact 65, known deviation 1" in p.stdout
     assert (
-        "| Explore-Count GDIR | Min | 34.0 | 35.0 | known deviation | tampered by the test |"
+        "| Explore-Count GDIR | Max | 60.0 | 61.0 | known deviation | tampered by the test |"
         in (work / "diff.md").read_text()
     )
     # and fixing the cell again is fine (exact is better than the blessed class)
-    tamper_result(work, TAMPERED, "steps_min", 34)
+    tamper_result(work, TAMPERED, 0, steps=60)
     assert gdir_check(work).returncode == 0
-    assert records(work)[(14, "Explore-Count GDIR", "Min")]["class"] == "exact"
+    assert records(work)[(14, "Explore-Count GDIR", "Max")]["class"] == "exact"
 
 
 def test_ledger_star_covers_the_whole_row(work):
-    tamper_result(work, TAMPERED, "steps_min", 35)
-    tamper_result(work, TAMPERED, "steps_max", 61)
+    tamper_result(work, TAMPERED, 0, steps=61, memory=63)
     write_ledger(work, [(14, "Explore-Count GDIR", "*", "whole row", "")])
     bless(work)
     p = gdir_check(work)
     assert p.returncode == 0, p.stdout
     recs = records(work)
-    assert recs[(14, "Explore-Count GDIR", "Min")]["class"] == "known deviation"
+    assert recs[(14, "Explore-Count GDIR", "Memory Size")]["class"] == "known deviation"
     assert recs[(14, "Explore-Count GDIR", "Max")]["class"] == "known deviation"
     assert recs[(14, "Explore-Count GDIR", "Avg")]["class"] == "exact"
 
@@ -266,10 +283,10 @@ def test_ledger_star_covers_the_whole_row(work):
 def test_bless_refuses_a_mismatch(work):
     bless(work)
     before = (work / "expected.json").read_text()
-    tamper_result(work, TAMPERED, "steps_min", 35)
+    tamper_result(work, TAMPERED, 0, steps=61)
     p = gdir_check(work, "--bless")
     assert p.returncode != 0
-    assert "cannot bless 14/Explore-Count GDIR/Min: mismatch" in p.stdout
+    assert "cannot bless 14/Explore-Count GDIR/Max: mismatch" in p.stdout
     assert (work / "expected.json").read_text() == before
 
 
@@ -299,3 +316,74 @@ def test_ppo_rows_are_tested_as_distributions(base, tmp_path):
         assert 0.0 <= p <= 1.0
         assert classes == {"consistent" if p > 0.05 else "mismatch"}, row
     require(complete > 0, "a complete committed PPO row of Table 36")
+
+
+# --- the gate names the result files behind a failing cell ---------------------------------------
+
+
+@pytest.fixture(scope="module")
+def synthetic_root(tmp_path_factory) -> Path:
+    """Valid synthetic results of every cell of the paper's grid."""
+    from synthetic import write_result
+
+    root = tmp_path_factory.mktemp("synthetic") / "results"
+    for cell in ex.all_cells():
+        if cell.family == "ppo":
+            write_result(root, cell, 1, 5, None, 50.0, 50, 50, runs=5)
+        else:
+            write_result(root, cell, 100, 1, 5, 10.0, 10, 10)
+    return root
+
+
+@pytest.mark.parametrize(
+    ("table", "row", "column", "files"),
+    [
+        (15, "Explore-Count GDIR", "Min", "walled-maze-20/explore-count-gdir/replay/trial-0.json"),
+        (1, "Explore-Count GDIR", "Walled 20", "walled-maze-20/explore-count-gdir/replay/trial-0.json"),
+        (2, "Q-Learning (Test)", "Nim 1001", "nim-1001/q-test/no-replay/trial-0.json"),
+        (3, "Go-Explore GDIR", "Cart Pole 100R", "cartpole-100r/go-explore-gdir/replay/trial-0.json"),
+        (
+            3,
+            "PPO (Continuous State)",
+            "Mountain Car Repeat",
+            "mountaincar-repeat/ppo-continuous/no-replay/trial-{0..9}.json",
+        ),
+        (4, "Min Steps", "Manhattan", "walled-maze-100/explore-count-gdir/replay/trial-0.json"),
+        (4, "Memory Size", "0", "walled-maze-100/explore-count/replay/trial-0.json"),
+        (4, "First Solve", "[-20,0]", "walled-maze-100/explore-count-random-20/replay/trial-{0..9}.json"),
+        (5, "Explore-Count*", "Avg", "walled-maze-100/explore-count/no-replay/trial-0.json"),
+        (5, "Go-Explore-Count", "Avg", "walled-maze-100/go-explore-count/replay/trial-0.json"),
+        (22, "3", "Max", "walled-maze-100/explore-count-random-10/replay/trial-2.json"),
+        (22, "Avg", "Max", "walled-maze-100/explore-count-random-10/replay/trial-{0..9}.json"),
+        (36, "100 (Discrete)", "4", "cartpole-100/ppo-discrete/no-replay/trial-3.json"),
+        (39, "Continuous (Normal)", "Average", "mountaincar/ppo-continuous/no-replay/trial-{0..9}.json"),
+    ],
+)
+def test_gate_names_the_files_behind_a_failing_cell(synthetic_root, table, row, column, files):
+    from gdir.check import classify, gate, load_published
+
+    # PPO rows are tested against the published sets: give the checker Tables 36 and 39
+    published = {k: v for k, v in load_published(PUBLISHED).items() if k[0] in (36, 39)}
+    published[(table, row, column)] = "123456"  # nothing regenerates this
+    recs = [
+        r
+        for r in classify(published, synthetic_root, {})
+        if (r["table"], r["row"], r["column"]) == (table, row, column)
+    ]
+    (rec,) = recs
+    assert rec["class"] != "exact"
+    (failure,) = gate([rec], {cell_name(table, row, column): "exact"})
+    assert failure.startswith(f"{table}/{row}/{column}: ")
+    expected = f"{synthetic_root}/{files}"
+    assert failure.endswith(f"(published 123456, regenerated {rec['regenerated']}) in {expected}"), failure
+
+
+def test_compact_files():
+    from gdir.check import compact_files
+
+    d = "results/nim-11/random/no-replay"
+    assert compact_files([f"{d}/trial-{k}.json" for k in (2, 0, 1)]) == f"{d}/trial-{{0..2}}.json"
+    assert compact_files([f"{d}/trial-{k}.json" for k in (0, 3)]) == f"{d}/trial-{{0,3}}.json"
+    assert compact_files([f"{d}/trial-0.json"]) == f"{d}/trial-0.json"
+    assert compact_files([f"{d}/trial-0.json", "results/x/y.json"]) == f"{d}/trial-0.json, results/x/y.json"
+    assert compact_files([]) == ""

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic import with_provenance
 
 gym = pytest.importorskip("gymnasium")
 
@@ -598,7 +599,7 @@ def test_cartpole_cells_reproduce_table_30(tmp_path):
     from gdir.tables import MISSING, table_data
 
     for cid, _ in EXACT_CELLS:
-        write_json_atomic(result_path(tmp_path, cid), computed(cid))
+        write_json_atomic(result_path(tmp_path, cid), with_provenance(computed(cid)))
     # and any committed Table 30 result of the other rows
     from gdir.experiments import table_rows
 

@@ -12,6 +12,7 @@ import os
 
 import pytest
 from conftest import run_gdir
+from synthetic import result_doc
 
 from gdir.evaluate import run_cell
 from gdir.experiments import parse_cell
@@ -85,7 +86,9 @@ def test_random_range_trials_differ():
 
 
 def minimal_doc(cid: str = "nim-11/random/no-replay/trial-0") -> dict:
-    return {"schema": SCHEMA, "cell": {"id": cid}, "fidelity": "paper", "summary": {}, "runs_detail": []}
+    """The smallest valid result: one unsolved run."""
+    runs = [{"solved": False, "steps": 10, "memory": None}]
+    return result_doc(parse_cell(cid), runs)
 
 
 def test_write_json_atomic_leaves_no_temp_file(tmp_path):
@@ -127,8 +130,8 @@ def test_load_result_roundtrip(tmp_path):
         ("", "not a readable result JSON"),
         (json.dumps({**minimal_doc(), "schema": 2}), "schema 2, expected 1"),
         (json.dumps({k: v for k, v in minimal_doc().items() if k != "schema"}), "schema None"),
-        (json.dumps([1, 2, 3]), "schema None"),
-        (json.dumps({k: v for k, v in minimal_doc().items() if k != "runs_detail"}), "missing field 'runs_detail'"),
+        (json.dumps([1, 2, 3]), "field 'schema': the document is a JSON list"),
+        (json.dumps({k: v for k, v in minimal_doc().items() if k != "runs_detail"}), "field 'runs_detail': missing"),
         (json.dumps(minimal_doc("nim-11/q-train/no-replay/trial-0")), "holds cell 'nim-11/q-train/no-replay/trial-0'"),
     ],
     ids=["truncated", "empty", "wrong-schema", "no-schema", "not-an-object", "missing-field", "other-cell"],

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import pytest
 from conftest import TRACES, require, require_file
+from synthetic import with_provenance
 
 from gdir import experiments as ex
 from gdir.check import equal_as_printed
@@ -173,5 +174,5 @@ def test_published_table_from_committed_results(table):
 def test_published_table_recomputed(table, tmp_path):
     """The same, from cells recomputed here (so CI checks the tables without committed results)."""
     for _, cell in ex.table_rows(table):
-        write_json_atomic(result_path(tmp_path, cell.id), computed(cell.id))
+        write_json_atomic(result_path(tmp_path, cell.id), with_provenance(computed(cell.id)))
     compare_with_published(table, tmp_path)

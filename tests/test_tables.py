@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import csv
 import hashlib
-import json
 import random
 from decimal import Decimal
 from pathlib import Path
 
 import gymnasium  # noqa: F401  (imported first: it installs its own warning filter at import)
 import pytest
+from synthetic import write_result
 
 from gdir import experiments as ex
 from gdir.tables import (
@@ -34,35 +34,7 @@ PUBLISHED = ROOT / "paper_tables" / "published"
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 
-# --- writing synthetic results ----------------------------------------------------------------
-
-
-def write_result(root: Path, cell: ex.Cell, solve_count, first, memory, avg, mn, mx, runs: int = 100) -> None:
-    doc = {
-        "schema": 1,
-        "cell": {
-            "id": cell.id,
-            "env": cell.env,
-            "agent": cell.agent,
-            "replay": cell.replay,
-            "trial": cell.trial,
-            "runs": runs,
-        },
-        "fidelity": "paper",
-        "summary": {
-            "solve_count": solve_count,
-            "runs": runs,
-            "first_solve_run": first,
-            "first_solve_memory": memory,
-            "steps_avg": avg,
-            "steps_min": mn,
-            "steps_max": mx,
-        },
-        "runs_detail": [],
-    }
-    path = root / f"{cell.id}.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(doc))
+# --- writing synthetic results (valid files: tests/synthetic.py) ------------------------------
 
 
 def unsolved(root: Path, cell: ex.Cell) -> None:
@@ -75,7 +47,7 @@ T14 = {
     "TD-Learning (Train)": (0, None, None, None, None, None),
     "TD-Learning (Test)": None,
     "Q-Learning (Train)": (5, 8, 272, 1450.18, 52, 2000),
-    "Q-Learning (Test)": (3, 10, 300, 42.25, 34, 45),
+    "Q-Learning (Test)": (4, 10, 300, 42.25, 34, 45),
     "Go-Explore": (0, None, None, None, None, None),
     "Go-Explore GDIR": (4, 75, 77, 94.0, 92, 100),
     "Go-Explore-Count": (100, 1, 74, 64.0, 64, 64),
@@ -104,7 +76,7 @@ T14_MD = """\
 | TD-Learning (Train) | 0/100 | - | - | - | - | - |
 | TD-Learning (Test) | ? | ? | ? | ? | ? | ? |
 | Q-Learning (Train) | 5/100 | 8 | 272 | 1450.2 | 52.0 | 2000.0 |
-| Q-Learning (Test) | 3/100 | 10 | 300 | 42.2 | **34.0** | **45.0** |
+| Q-Learning (Test) | 4/100 | 10 | 300 | 42.2 | **34.0** | **45.0** |
 | Go-Explore | 0/100 | - | - | - | - | - |
 | Go-Explore GDIR | 4/100 | 75 | 77 | 94.0 | 92.0 | 100.0 |
 | Go-Explore-Count | **100/100** | **1** | 74 | 64.0 | 64.0 | 64.0 |
@@ -128,7 +100,7 @@ Random & 2/100 & 57 & - & 53.0 & 51.0 & 55.0 \\
 TD-Learning (Train) & 0/100 & - & - & - & - & - \\
 TD-Learning (Test) & ? & ? & ? & ? & ? & ? \\
 Q-Learning (Train) & 5/100 & 8 & 272 & 1450.2 & 52.0 & 2000.0 \\
-Q-Learning (Test) & 3/100 & 10 & 300 & 42.2 & \textbf{34.0} & \textbf{45.0} \\
+Q-Learning (Test) & 4/100 & 10 & 300 & 42.2 & \textbf{34.0} & \textbf{45.0} \\
 Go-Explore & 0/100 & - & - & - & - & - \\
 Go-Explore GDIR & 4/100 & 75 & 77 & 94.0 & 92.0 & 100.0 \\
 Go-Explore-Count & \textbf{100/100} & \textbf{1} & 74 & 64.0 & 64.0 & 64.0 \\

@@ -42,6 +42,8 @@ class TableData:
     bold: set[tuple[int, int]] = field(default_factory=set)
     notes: list[str] = field(default_factory=list)
     kind: str = "grid"
+    #: cell ids behind each printed value: ``(row, column)``, or ``(row, None)`` for a whole row
+    sources: dict[tuple[str, str | None], tuple[str, ...]] = field(default_factory=dict)
 
     def cell(self, row: str, column: str) -> str:
         ci = self.columns.index(column)
@@ -49,6 +51,11 @@ class TableData:
             if label == row:
                 return values[ci]
         raise KeyError((row, column))
+
+    def source(self, row: str, column: str) -> tuple[str, ...]:
+        """The cell ids whose results the printed value at ``(row, column)`` is computed from."""
+        found = self.sources.get((row, column))
+        return found if found is not None else self.sources.get((row, None), ())
 
     def items(self):
         """``(row, column, value)`` for every printed cell, in order."""
@@ -134,6 +141,7 @@ def agent_table(number: int, root) -> TableData:
         list(AGENT_SUBHEAD),
         bold_best(rows, AGENT_BETTER),
         kind="agents",
+        sources={(label, None): (c.id,) for label, c in rows_cells},
     )
 
 
@@ -179,8 +187,18 @@ def trials_table(number: int, root) -> TableData:
         f"Performance results for Explore-Count GDIR on Walled Maze 100x100 across 10 trials "
         f"(Random Intrinsic Reward between [-{r},0])"
     )
+    sources = {(label, None): (c.id,) for label, c in rows_cells}
+    sources[("Avg", None)] = tuple(c.id for _, c in rows_cells)
     return TableData(
-        number, caption, "Trial", list(AGENT_COLUMNS), rows, list(AGENT_GROUPS), list(AGENT_SUBHEAD), kind="agents"
+        number,
+        caption,
+        "Trial",
+        list(AGENT_COLUMNS),
+        rows,
+        list(AGENT_GROUPS),
+        list(AGENT_SUBHEAD),
+        kind="agents",
+        sources=sources,
     )
 
 
@@ -203,9 +221,13 @@ def ppo_table(number: int, root) -> TableData:
     rows_cells = ex.table_rows(number)
     res = _results([c for _, c in rows_cells], root)
     rows = []
+    sources = {}
     for label, _, _ in ex.PPO_TABLES[number]:
-        vals = [ppo_set_value(res.get(c.id)) for lab, c in rows_cells if lab == label]
+        sets = [c for lab, c in rows_cells if lab == label]
+        vals = [ppo_set_value(res.get(c.id)) for c in sets]
         rows.append((label, vals + [ppo_average(vals)]))
+        sources[(label, None)] = tuple(c.id for c in sets)
+        sources |= {(label, str(k + 1)): (c.id,) for k, c in enumerate(sets)}
     env = "Cart Pole" if number == 36 else "Mountain Car"
     caption = (
         f"First Solve results across 10 sets of 100 runs for PPO on {env}. If unsolved after 100 runs, "
@@ -221,6 +243,7 @@ def ppo_table(number: int, root) -> TableData:
         [("Set", ex.PPO_SETS), ("", 1)],
         None,
         kind="grid",
+        sources=sources,
     )
 
 
@@ -265,23 +288,26 @@ def summary_grid(number: int, root) -> TableData:
     column = "First Solve Run" if number in (1, 3) else "Min"
     appendix = {t: agent_table(t, root) for _, t in GRID_COLUMNS[number]}
     rows = []
+    sources = {}
     if number == 3:
         for label, agent in PPO_GRID_ROWS:
             vals = []
-            for _, t in GRID_COLUMNS[3]:
+            for name, t in GRID_COLUMNS[3]:
                 env = ex.ppo_env(ex.AGENT_TABLES[t][0])
                 ppo_no = 36 if env.startswith("cartpole") else 39
                 ppo = ppo_table(ppo_no, root)
                 row = next(lab for lab, e, a in ex.PPO_TABLES[ppo_no] if e == env and a == agent)
                 vals.append(ppo.cell(row, "Average"))
+                sources[(label, name)] = ppo.source(row, "Average")
             rows.append((label, vals))
     for label, _ in ex.AGENT_ROWS:
         vals = []
-        for _, t in GRID_COLUMNS[number]:
+        for name, t in GRID_COLUMNS[number]:
             v = appendix[t].cell(label, column)
             if number == 2 and v not in (DASH, MISSING) and v.endswith(".0"):
                 v = v[:-2]  # Table 2 prints whole steps
             vals.append(v)
+            sources[(label, name)] = appendix[t].source(label, column)
         rows.append((label, vals))
     titles = {
         1: "First Solve Run for Discrete State Environments (lower is better, '-' means unsolved)",
@@ -299,6 +325,7 @@ def summary_grid(number: int, root) -> TableData:
         GRID_GROUPS[number],
         [c.split(" ", 1)[1] if number != 3 else c.rsplit(" ", 1)[1] for c in columns],
         bold_best(rows, (False,) * len(columns)),
+        sources=sources,
     )
 
 
@@ -314,15 +341,30 @@ def ablation_table(root) -> TableData:
         [t16.cell("Explore-Count", c) for c in AGENT_COLUMNS],
     )
     cols = list(sources)
+    col_sources = [t16.source("Explore-Count GDIR", None), t16.source("Explore-Count", None)]
     for t in sorted(ex.RANDOM_TABLES):
         trials = trials_table(t, root)
         cols.append(dict(trials.rows)["Avg"])
+        col_sources.append(trials.source("Avg", None))
     rows = [(label, [col[i] for col in cols]) for label, i in ABLATION_ROWS]
+    cell_sources = {
+        (label, name): src
+        for label, _ in ABLATION_ROWS
+        for name, src in zip(ABLATION_COLUMNS, col_sources, strict=True)
+    }
     caption = (
         "Performance of Explore-Count GDIR on Walled Maze 100x100 with different intrinsic rewards. "
         "For random intrinsic rewards in a given range [., 0], results are averaged over 10 trials."
     )
-    return TableData(4, caption, "Attribute", list(ABLATION_COLUMNS), rows, [("", 1), ("Intrinsic Reward", 7)])
+    return TableData(
+        4,
+        caption,
+        "Attribute",
+        list(ABLATION_COLUMNS),
+        rows,
+        [("", 1), ("Intrinsic Reward", 7)],
+        sources=cell_sources,
+    )
 
 
 REPLAY_AGENTS = ("Go-Explore-Count", "Go-Explore-Count GDIR", "Explore-Count", "Explore-Count GDIR")
@@ -333,6 +375,7 @@ def replay_table(root) -> TableData:
     with_r, without = agent_table(16, root), agent_table(19, root)
     rows = []
     bold = set()
+    sources = {}
     for agent in REPLAY_AGENTS:
         pair = [
             (agent, [with_r.cell(agent, c) for c in AGENT_COLUMNS]),
@@ -340,13 +383,24 @@ def replay_table(root) -> TableData:
         ]
         base = len(rows)
         rows.extend(pair)
+        sources[(agent, None)] = with_r.source(agent, None)
+        sources[(agent + "*", None)] = without.source(agent, None)
         bold |= {(base + ri, ci) for ri, ci in bold_best(pair, AGENT_BETTER)}
     caption = (
         "Performance results for Walled Maze 100x100 with and without Hippocampal Replay. "
         "'*' represents without hippocampal replay. Bolded text represents better performance."
     )
     return TableData(
-        5, caption, "Agent", list(AGENT_COLUMNS), rows, list(AGENT_GROUPS), list(AGENT_SUBHEAD), bold, kind="agents"
+        5,
+        caption,
+        "Agent",
+        list(AGENT_COLUMNS),
+        rows,
+        list(AGENT_GROUPS),
+        list(AGENT_SUBHEAD),
+        bold,
+        kind="agents",
+        sources=sources,
     )
 
 

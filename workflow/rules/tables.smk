@@ -14,4 +14,4 @@ rule table:
     log:
         f"logs/tables/table_{{nn}}{TAG}.log",
     shell:
-        "gdir table {wildcards.nn} --results {params.results} --out-md {output.md} --out-tex {output.tex} > {log} 2>&1"
+        "gdir table {wildcards.nn} --results {params.results} --out-md {output.md} --out-tex {output.tex} > {log} 2>&1 || (cat {log}; exit 1)"

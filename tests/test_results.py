@@ -1,0 +1,269 @@
+"""A cache that proves itself: loading a result validates it, and the CLI and Snakemake turn a
+broken file into one line naming the file and the field (never a traceback).
+
+The faults are made on copies of a committed result (Nim 11, Explore-Count GDIR); the CLI
+runs in a subprocess on the checkout under test (``conftest.run_gdir``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import run_gdir
+from synthetic import result_doc, write_result
+
+from gdir import experiments as ex
+from gdir.results import PRE_CODE_HASH_COMMITS, ResultError, load_result, result_path
+from gdir.summary import summarise
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "results"
+CID = "nim-11/explore-count-gdir/replay/trial-0"
+OTHER = "nim-11/explore-count/replay/trial-0"
+SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+
+
+def committed(cid: str = CID) -> dict:
+    return json.loads((RESULTS / f"{cid}.json").read_text())
+
+
+# --- every committed result loads -------------------------------------------------------------
+
+
+def test_every_committed_result_loads():
+    paths = sorted(RESULTS.glob("**/*.json"))
+    assert len(paths) >= 300
+    ppo_without_draws = 0
+    for path in paths:
+        cid = path.relative_to(RESULTS).with_suffix("").as_posix()
+        doc = load_result(path, cid)
+        assert doc["summary"]["runs"] == len(doc["runs_detail"])
+        if doc["cell"]["agent"].startswith("ppo"):
+            ppo_without_draws += all("draws" not in r for r in doc["runs_detail"])
+    assert ppo_without_draws > 0  # PPO records carry no "draws": valid
+
+
+# --- the faults: one line naming the file and the field ----------------------------------------
+
+
+def _edit_runs_keep_summary(doc):
+    doc["runs_detail"][5]["steps"] += 3  # a solved run: its steps count in the summary
+    return doc
+
+
+def _drop_a_run_keep_summary(doc):
+    doc["runs_detail"].pop()
+    return doc
+
+
+def _set(path: str, value):
+    def edit(doc):
+        *parents, last = path.split(".")
+        obj = doc
+        for p in parents:
+            obj = obj[int(p)] if isinstance(obj, list) else obj[p]
+        key = int(last) if isinstance(obj, list) else last
+        if value is KeyError:
+            del obj[key]
+        else:
+            obj[key] = value
+        return doc
+
+    return edit
+
+
+FAULTS = {
+    # name: (edit of the parsed document, or bytes to write; expected field/text in the message)
+    "truncated": (lambda raw: raw[: len(raw) // 2], "not a readable result JSON"),
+    "non-utf8": (lambda raw: raw.replace(b'"paper"', b'"pap\xe9r"'), "not UTF-8"),
+    "empty": (lambda raw: b"", "not a readable result JSON"),
+    "wrong-cell": (lambda doc: committed(OTHER), "field 'cell.id': holds cell 'nim-11/explore-count/replay/trial-0'"),
+    "runs-edited-summary-kept": (_edit_runs_keep_summary, "field 'summary.steps_"),
+    "run-dropped-summary-kept": (_drop_a_run_keep_summary, "field 'summary.runs': 100 but runs_detail has 99 runs"),
+    "no-code-hash": (_set("provenance.code_hash", KeyError), "field 'provenance.code_hash': missing"),
+    "null-code-hash": (_set("provenance.code_hash", None), "field 'provenance.code_hash': expected 16 hex digits"),
+    "no-fidelity": (_set("fidelity", KeyError), "field 'fidelity': missing"),
+    "bad-fidelity": (_set("fidelity", "paper-without:no_such_quirk"), "field 'fidelity'"),
+    "no-summary": (_set("summary", KeyError), "field 'summary': missing"),
+    "summary-not-object": (_set("summary", []), "field 'summary': expected an object"),
+    "summary-key-missing": (_set("summary.steps_avg", KeyError), "field 'summary.steps_avg': missing"),
+    "summary-extra-key": (_set("summary.bonus", 1), "field 'summary.bonus': not a summary key"),
+    "summary-bool-for-int": (_set("summary.first_solve_run", True), "field 'summary.first_solve_run'"),
+    "no-provenance": (_set("provenance", KeyError), "field 'provenance': missing"),
+    "schema": (_set("schema", 2), "field 'schema': schema 2, expected 1"),
+    "cell-trial-type": (_set("cell.trial", "0"), "field 'cell.trial': expected an integer >= 0"),
+    "cell-replay-type": (_set("cell.replay", 1), "field 'cell.replay': expected true or false"),
+    "cell-runs-missing": (_set("cell.runs", KeyError), "field 'cell.runs': missing"),
+    "cell-runs-other": (_set("cell.runs", 99), "field 'cell.runs': 99 but runs_detail has 100 runs"),
+    "cell-id-vs-fields": (_set("cell.trial", 3), "field 'cell.id'"),
+    "steps-string": (_set("runs_detail.0.steps", "34"), "field 'runs_detail[0].steps': expected an integer"),
+    "solved-int": (_set("runs_detail.0.solved", 1), "field 'runs_detail[0].solved': expected true or false"),
+    "memory-float": (_set("runs_detail.3.memory", 2.5), "field 'runs_detail[3].memory'"),
+    "record-not-object": (_set("runs_detail.7", [True, 3]), "field 'runs_detail[7]': expected an object"),
+    "draws-negative": (_set("runs_detail.2.draws", -1), "field 'runs_detail[2].draws': expected an integer >= 0"),
+    "draws-float": (_set("runs_detail.2.draws", 1.0), "field 'runs_detail[2].draws'"),
+}
+
+
+def write_fault(root: Path, name: str) -> Path:
+    edit, _ = FAULTS[name]
+    path = result_path(root, CID)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    raw = (RESULTS / f"{CID}.json").read_bytes()
+    if name in ("truncated", "non-utf8", "empty"):
+        path.write_bytes(edit(raw))
+    else:
+        path.write_text(json.dumps(edit(json.loads(raw))))
+    return path
+
+
+@pytest.mark.parametrize("name", sorted(FAULTS))
+def test_fault_is_one_line_naming_file_and_field(tmp_path, name):
+    path = write_fault(tmp_path, name)
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    message = str(info.value)
+    assert "\n" not in message
+    assert message.startswith(f"{path}: ")
+    assert FAULTS[name][1] in message, message
+
+
+def test_the_unedited_copy_loads(tmp_path):
+    path = result_path(tmp_path, CID)
+    path.parent.mkdir(parents=True)
+    shutil.copy(RESULTS / f"{CID}.json", path)
+    assert load_result(path, CID) == committed()
+
+
+def test_draws_are_optional_integers(tmp_path):
+    doc = committed()
+    for i, rec in enumerate(doc["runs_detail"]):
+        rec["draws"] = 1000 + i
+    path = tmp_path / "x.json"
+    path.write_text(json.dumps(doc))
+    assert load_result(path, CID)["runs_detail"][4]["draws"] == 1004
+
+
+def test_summary_must_follow_from_the_runs_even_when_both_change_printed_values():
+    """The check compares with summarise(), not with a copy: an edit recomputed is valid."""
+    doc = committed()
+    doc["runs_detail"][5]["steps"] += 3
+    doc["summary"] = summarise(doc["runs_detail"])
+    from gdir.results import validate_result
+
+    validate_result(doc, CID)  # consistent again: no error
+
+
+def test_pre_code_hash_ppo_sets_load_and_nothing_else_does(tmp_path):
+    legacy = sorted(PRE_CODE_HASH_COMMITS)[0]
+    cell = ex.parse_cell("cartpole-50/ppo-discrete/no-replay/trial-4")
+    records = [{"solved": False, "steps": 50, "memory": None, "eval_reward": 0.0}] * 2 + [
+        {"solved": True, "steps": 50, "memory": None, "eval_reward": 1.0}
+    ]
+    doc = result_doc(cell, records, runs=100)
+    doc["summary"]["runs_budget"] = 100
+    doc["provenance"] = {"git_commit": legacy}
+    path = tmp_path / "set.json"
+    path.write_text(json.dumps(doc))
+    assert load_result(path, cell.id)["summary"]["first_solve_run"] == 3
+    doc["provenance"] = {"git_commit": "f" * 40}
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError, match=r"field 'provenance.code_hash': missing"):
+        load_result(path, cell.id)
+    doc["provenance"] = {"code_hash": "0123456789abcdef"}
+    doc["summary"]["runs_budget"] = 2  # fewer than the runs it holds
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError, match=r"field 'summary.runs_budget'"):
+        load_result(path, cell.id)
+
+
+# --- the CLI and Snakemake: one line, non-zero exit, no traceback ------------------------------
+
+
+@pytest.fixture
+def nim_root(tmp_path) -> Path:
+    """Table 27's results (valid synthetic files) with one fault planted by the test."""
+    root = tmp_path / "results"
+    for _, cell in ex.table_rows(27):
+        write_result(root, cell, 100, 1, 5, 10.0, 10, 10)
+    return root
+
+
+def _one_line(proc: subprocess.CompletedProcess, path: Path, field: str) -> None:
+    assert proc.returncode not in (0, None), proc.stdout + proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith(f"gdir: error: {path}: ")
+    assert field in lines[0], lines[0]
+
+
+@pytest.mark.parametrize(
+    ("name", "field"),
+    [
+        ("truncated", "not a readable result JSON"),
+        ("non-utf8", "not UTF-8"),
+        ("wrong-cell", "field 'cell.id'"),
+        ("runs-edited-summary-kept", "field 'summary.steps_"),
+        ("no-code-hash", "field 'provenance.code_hash'"),
+    ],
+)
+def test_gdir_table_and_check_print_one_line(nim_root, tmp_path, name, field):
+    path = write_fault(nim_root, name)
+    table = run_gdir("table", "27", "--results", str(nim_root), cwd=tmp_path)
+    _one_line(table, path, field)
+    published = tmp_path / "published"
+    published.mkdir()
+    shutil.copy(ROOT / "paper_tables" / "published" / "table_27.csv", published)
+    check = run_gdir(
+        *("check", "--results", str(nim_root), "--published", str(published)),
+        *("--expected", str(tmp_path / "e.json"), "--ledger", str(tmp_path / "l.csv")),
+        *("--out-md", str(tmp_path / "diff.md"), "--out-json", str(tmp_path / "diff.json")),
+        cwd=tmp_path,
+    )
+    _one_line(check, path, field)
+    assert not (tmp_path / "diff.md").exists()  # no report from a broken cache
+
+
+@pytest.mark.skipif(not Path(SNAKEMAKE).exists(), reason="snakemake is not installed")
+def test_snakemake_table_rule_prints_the_line(tmp_path):
+    """``snakemake paper_tables/table_27.md`` over a truncated result: the rule fails and shows
+    the one line (Snakemake's own error block around it, no Python traceback)."""
+    for name in ("Snakefile", "workflow", "gdir"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__", ".locks"))
+        else:
+            shutil.copy2(src, tmp_path / name)
+    shutil.copytree(ROOT / "paper_tables" / "published", tmp_path / "paper_tables" / "published")
+    for _, cell in ex.table_rows(27):
+        dst = result_path(tmp_path / "results", cell.id)
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(RESULTS / f"{cell.id}.json", dst)
+    path = write_fault(tmp_path / "results", "truncated")
+    for f in (tmp_path / "results").glob("**/*.json"):
+        f.touch()  # newer than every module: Snakemake plans the table job only
+    run_env = {**os.environ, "PYTHONPATH": str(tmp_path), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
+    proc = subprocess.run(
+        [SNAKEMAKE, "-c1", "paper_tables/table_27.md"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=run_env,
+        timeout=300,
+        check=False,
+    )
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, out
+    assert "Traceback" not in out
+    rel = path.relative_to(tmp_path)
+    lines = [ln for ln in out.splitlines() if ln.startswith("gdir: error: ")]
+    assert len(lines) == 1, out
+    assert lines[0].startswith(f"gdir: error: {rel}: not a readable result JSON"), out
+    assert not (tmp_path / "paper_tables" / "table_27.md").exists()
