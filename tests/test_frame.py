@@ -25,7 +25,7 @@ def _doc(cell_id: str, runs_detail: list[dict], fidelity: str = "paper", **summa
             "agent": agent,
             "replay": replay == "replay",
             "trial": int(trial.removeprefix("trial-")),
-            "runs": 100,
+            "runs": summary_extra.get("runs_budget", len(runs_detail)),  # as computed (PPO stops early)
         },
         "fidelity": fidelity,
         "summary": {
