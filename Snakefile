@@ -27,6 +27,7 @@ include: "workflow/rules/cells.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/check.smk"
 include: "workflow/rules/frame.smk"
+include: "workflow/rules/claims.smk"
 
 
 rule all:
