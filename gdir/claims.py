@@ -252,6 +252,11 @@ class View:
         return float(np.mean(vals)) if vals else math.nan
 
 
+def _true(x) -> bool:
+    """A boolean-dtype cell that is True (not NA)."""
+    return not _na(x) and bool(x)
+
+
 def _fmt(x) -> str:
     if isinstance(x, bool):
         return "yes" if x else "no"
@@ -1550,50 +1555,9 @@ def load(root: str):
     """``gdir.frame.load_frame(root)`` (an empty frame if the folder does not exist)."""
     if not (ROOT / root).exists() and not Path(root).exists():
         return to_frame([])
-    try:
-        from gdir.frame import load_frame
-    except ImportError:  # until gdir/frame.py lands: the same columns, read here
-        return _load_frame_fallback(root)
+    from gdir.frame import load_frame
+
     return load_frame(root)
-
-
-def _load_frame_fallback(root: str):
-    import json
-
-    try:
-        from gdir.envs import split_instance
-    except ImportError:
-
-        def split_instance(env):
-            return env, 1
-
-    rows = []
-    for p in sorted(Path(root).glob("**/*.json")):
-        d = json.loads(p.read_text())
-        c, s = d["cell"], d["summary"]
-        base, inst = split_instance(c["env"])
-        draws = [r.get("draws") for r in d["runs_detail"]]
-        inv = None if any(x is None for x in draws) or not draws else sum(draws) == 0
-        rows.append(
-            make_row(
-                base,
-                c["agent"],
-                c["replay"],
-                c["trial"],
-                inst,
-                s["solve_count"],
-                s["first_solve_run"],
-                s["first_solve_memory"],
-                s["steps_avg"],
-                s["steps_min"],
-                s["steps_max"],
-                runs=s["runs"] if c["agent"] not in PPO_AGENTS else s.get("runs_budget", BUDGET),
-                root=root,
-                fidelity=d["fidelity"],
-                seed_invariant=inv,
-            )
-        )
-    return to_frame(rows)
 
 
 def _str_cols(f):
@@ -1651,7 +1615,7 @@ def seed_view(frame, k: int):
         key = (rec["env_base"], rec["agent"], bool(rec["replay"]))
         if key in tk_keys:
             continue
-        if _own_repetitions(rec["agent"]) or rec.get("seed_invariant") is True:
+        if _own_repetitions(rec["agent"]) or _true(rec.get("seed_invariant")):
             rows.append(base[base["cell_id"] == rec["cell_id"]])
     import pandas as pd
 
@@ -1726,7 +1690,7 @@ def _scores(frame, comp: Comparison, axis: str):
             if rec["instance"] != 1:
                 continue
             table.setdefault(key, {})[int(rec["trial"])] = val
-            if rec["trial"] == 0 and rec.get("seed_invariant") is True and not _own_repetitions(rec["agent"]):
+            if rec["trial"] == 0 and _true(rec.get("seed_invariant")) and not _own_repetitions(rec["agent"]):
                 invariant[key] = val
         else:
             if rec["trial"] != 0 or _own_repetitions(rec["agent"]) or rec["env_family"] not in INSTANCED_FAMILIES:
