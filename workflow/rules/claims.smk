@@ -15,6 +15,17 @@ def claims_clean_files(wildcards):
     return [f"{CLEAN_RESULTS}/{cid}.json" for cid in clean_cell_ids()]
 
 
+def clean_code_inputs(wildcards):
+    """cell_code_inputs (common.smk) for a clean result: stale when made by other code."""
+    path = Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json")
+    if not path.exists():
+        return []
+    current = cell_code_hash(wildcards)
+    if recorded_code_hash(path) == current:
+        return []
+    return [code_stamp(current, path)]
+
+
 def claims_paper_files(wildcards):
     cells = [c for c in ex.discrete_cells() + ex.continuous_cells() + ex.ppo_cells() if wanted(c)]
     present = {str(p) for p in Path("results").glob("**/*.json")}
@@ -28,10 +39,12 @@ if RESULTS != CLEAN_RESULTS:
         output:
             f"{CLEAN_RESULTS}/{{cell}}.json",
         input:
-            cell_modules_of,
+            clean_code_inputs,
         params:
             code_hash=cell_code_hash,
             runs=ex.RUNS,
+        wildcard_constraints:
+            cell=NON_PPO_CELL_PATTERN,
         threads: 1
         resources:
             runtime=cell_runtime,
@@ -53,9 +66,11 @@ if DEFAULT:
             clean=claims_clean_files,
             published=sorted(Path("paper_tables/published").glob("table_*.csv")),
             code="gdir/claims.py",
+        params:
+            clean=CLEAN_RESULTS,
         conda:
             "../envs/gdir.yaml"
         log:
             "logs/claims.log",
         shell:
-            "python -m gdir.claims --results results --clean {CLEAN_RESULTS} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
+            "python -m gdir.claims --results results --clean {params.clean} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
