@@ -43,6 +43,8 @@ ROOT = Path(__file__).resolve().parent.parent
 PUBLISHED = ROOT / "paper_tables" / "published"
 CLEAN_ROOT = "results-clean-r100"
 BUDGET = 100
+#: PPO sets (Tables 36, 39) and random-range trials (Tables 20-24) per cell.
+REPETITIONS = 10
 REPS = 2000
 SEED = 0
 
@@ -213,9 +215,13 @@ class View:
     def get(self, env, agent, replay=None) -> list[dict]:
         k = self.key(env, agent, replay)
         self.accessed.add(k)
+        name = f"{k[0]}/{k[1]}/{'replay' if k[2] else 'no-replay'}"
         if k not in self.rows:
-            raise Missing(f"{k[0]}/{k[1]}/{'replay' if k[2] else 'no-replay'}")
-        return self.rows[k]
+            raise Missing(name)
+        rows = self.rows[k]
+        if _own_repetitions(k[1]) and len(rows) < REPETITIONS:
+            raise Missing(f"{name} ({len(rows)} of {REPETITIONS} {'sets' if is_ppo(k[1]) else 'trials'})")
+        return rows
 
     def _num(self, rec, col):
         x = rec.get(col)
@@ -1877,7 +1883,7 @@ def render(audits: list[Audit], paper_frame=None) -> str:
             return f"{k[HOLDS]}/{n}" if n else "n/a"
 
         lines.append(
-            f"| [{c.id}](#{c.id.lower()}) | `{c.name}` | {_esc(c.where.split(' (')[0])} | {a.published.status} | {a.paper.status} | {a.clean.status} | {short(a.seeds)} | {short(a.instances)} |"
+            f"| [{c.id}](#{c.id.lower()}) | `{c.name}` | {_esc(c.where.split(' (')[0].rstrip('.'))} | {a.published.status} | {a.paper.status} | {a.clean.status} | {short(a.seeds)} | {short(a.instances)} |"
         )
     for a in audits:
         c = a.claim
