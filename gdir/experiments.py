@@ -204,3 +204,79 @@ def verification_sample(results_root="results") -> list[Cell]:
         if best is not None:
             cells.append(best[1])
     return cells
+
+
+# --- the robustness study (beyond the paper) -------------------------------------------------
+
+#: Default size of the robustness grid (workflow/config.yaml overrides): seeds are trials
+#: 1..SEEDS, instances are 2..INSTANCES+1 (instance 1 is the paper's own).
+ROBUSTNESS_SEEDS = 20
+ROBUSTNESS_INSTANCES = 20
+
+
+def robustness_base_cells() -> list[Cell]:
+    """The paper cells the robustness study varies: Tables 8-19, 25-35, 37 and 38.
+
+    Not the random-range ablation (Tables 20-24, ten trials already) nor PPO (ten sets).
+    """
+    return [c for c in discrete_cells() if c.random_range is None] + continuous_cells()
+
+
+def has_instances(env: str) -> bool:
+    """Whether the environment has other instances (unwalled maze, Cart Pole, Mountain Car)."""
+    from gdir.envs import INSTANCE_SUFFIX, parse_env_id
+
+    family, _ = parse_env_id(env)
+    kind = "unwalled-maze" if env.startswith("unwalled-maze-") else family
+    return kind in INSTANCE_SUFFIX
+
+
+def instance_env(env: str, instance: int) -> str:
+    """The env id of ``instance`` (1: the plain id) of a plain ``env`` id."""
+    from gdir.envs import INSTANCE_SUFFIX, split_instance
+
+    if instance == 1:
+        return env
+    kind = "unwalled-maze" if env.startswith("unwalled-maze-") else env.split("-")[0]
+    env_id = f"{env}-{INSTANCE_SUFFIX[kind]}{instance}"
+    split_instance(env_id)  # validates
+    return env_id
+
+
+def seed_cells(cell: Cell, seeds: int = ROBUSTNESS_SEEDS) -> list[Cell]:
+    """Trials 1..seeds of a cell (run i of trial k seeded with ``k*100 + i``)."""
+    from dataclasses import replace
+
+    return [replace(cell, trial=k) for k in range(1, seeds + 1)]
+
+
+def instance_cells(cell: Cell, instances: int = ROBUSTNESS_INSTANCES) -> list[Cell]:
+    """Trial 0 of a cell on instances 2..instances+1 of its environment (none if it has one)."""
+    from dataclasses import replace
+
+    if not has_instances(cell.env):
+        return []
+    return [replace(cell, env=instance_env(cell.env, s)) for s in range(2, instances + 2)]
+
+
+def seed_invariant(result: dict) -> bool:
+    """A result whose runs consumed no random draw cannot depend on its seed.
+
+    ``result`` is a cell's result document; every run must record its ``draws``.
+    """
+    runs = result["runs_detail"]
+    if any("draws" not in r for r in runs):
+        raise ValueError(f"{result['cell']['id']}: runs do not record their random draws")
+    return all(r["draws"] == 0 for r in runs)
+
+
+def robustness_cells(seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES) -> list[Cell]:
+    """The robustness grid: seeds of the seed-dependent base cells, then the instance cells.
+
+    ``seed_dependent(cell) -> bool`` says whether a base cell draws random numbers (from its
+    trial-0 result, :func:`seed_invariant`).
+    """
+    base = robustness_base_cells()
+    cells = [c for b in base if seed_dependent(b) for c in seed_cells(b, seeds)]
+    cells += [c for b in base for c in instance_cells(b, instances)]
+    return _unique(cells)

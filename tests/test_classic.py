@@ -75,6 +75,24 @@ SPECS = {
         "actions": (0, 1, 2),
     },
 }
+
+
+def gym_start(family: str, seed: int) -> tuple:
+    """The start state of gymnasium's ``reset(seed=seed)``, computed without gymnasium.
+
+    gymnasium seeds ``np.random.Generator(PCG64(SeedSequence(seed)))``; Cart Pole draws four
+    values uniform in [-0.05, 0.05), Mountain Car a position uniform in [-0.6, -0.4) and
+    velocity 0.
+    """
+    g = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed)))
+    if family == "cartpole":
+        return tuple(float(v) for v in g.uniform(-0.05, 0.05, size=(4,)))
+    return (float(g.uniform(-0.6, -0.4)), 0.0)
+
+
+# Other instances (the robustness study): the paper's environment from another start state.
+SPECS["cartpole-50-s3"] = {**SPECS["cartpole-50"], "start": gym_start("cartpole", 3)}
+SPECS["mountaincar-repeat-s2"] = {**SPECS["mountaincar-repeat"], "start": gym_start("mountaincar", 2)}
 ENV_IDS = tuple(SPECS)
 
 
@@ -501,12 +519,13 @@ def test_intrinsic(env_id):
         else:
             b.state = (rng.uniform(-1.2, 0.6), rng.uniform(-0.07, 0.07))
             assert b.intrinsic() == pytest.approx(b.state[0] - 0.5, rel=0, abs=1e-15)
+    start = SPECS[env_id]["start"]
     if env_id.startswith("cartpole"):
-        assert ep.intrinsic() == 0.0
+        assert ep.intrinsic() == pytest.approx(-0.5 * abs(start[0]) / 2.4 - 0.5 * abs(start[2]) / 0.2095, rel=0, abs=1e-15)
         ep.state = np.array([2.4, 5.0, -0.2095, 5.0])
         assert ep.intrinsic() == pytest.approx(-1.0)
     else:
-        assert ep.intrinsic() == pytest.approx(-1.0)
+        assert ep.intrinsic() == pytest.approx(start[0] - 0.5, rel=0, abs=1e-15)
         ep.state = (0.5, 0.0)
         assert ep.intrinsic() == 0.0
 

@@ -110,6 +110,10 @@ BAD_INPUT = [
     ("replay-for-q-test", "nim-11/q-test/replay/trial-0", (), "'q-test'", "no-replay"),
     ("unknown-replay", "nim-11/explore-count/sometimes/trial-0", (), "'sometimes'", "no-replay"),
     ("maze-N-3", "walled-maze-3/explore-count/replay/trial-0", (), "'walled-maze-3'", ">= 4"),
+    ("layout-empty", "unwalled-maze-10-l/explore-count/replay/trial-0", (), "'unwalled-maze-10-l'", ">= 2"),
+    ("start-negative", "cartpole-50-s-1/explore-count/replay/trial-0", (), "'cartpole-50-s-1'", ">= 2"),
+    ("suffix-on-walled", "walled-maze-10-l3/explore-count/replay/trial-0", (), "'walled-maze-10-l3'", "unwalled-maze-N-lS"),
+    ("suffix-on-hanoi", "hanoi-3-s2/explore-count/replay/trial-0", (), "'hanoi-3-s2'", "cartpole-G[r]-sS"),
     (
         "three-parts",
         "nim-11/explore-count/replay",

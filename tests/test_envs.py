@@ -28,6 +28,7 @@ PUBLISHED = Path(__file__).resolve().parents[1] / "paper_tables" / "published"
 DISCRETE_ENVS = (
     "unwalled-maze-4",
     "unwalled-maze-10",
+    "unwalled-maze-10-l7",
     "walled-maze-4",
     "walled-maze-10",
     "walled-maze-20",

@@ -1,0 +1,491 @@
+"""Do the paper's numbers survive other seeds and other environment instances? (rliable)
+
+The paper reports one seed and one instance per cell.  The robustness grid
+(:func:`gdir.experiments.robustness_cells`) adds trials 1..S of every cell that draws random
+numbers and instances 2..I+1 of the environments that have instances; this module summarises
+them with the statistics of rliable (Agarwal et al., NeurIPS 2021):
+
+- the interquartile mean (IQM, ``rliable.metrics.aggregate_iqm``) of the first solve run, an
+  unsolved cell counted as the run budget (the paper's rule for PPO averages), with a
+  stratified-bootstrap 95 % interval (percentile method);
+- the mean solve rate and the IQM of the min steps (over cells that solved), with intervals;
+- per environment, the probability of improvement (``rliable.metrics.probability_of_improvement``)
+  of each GDIR agent over its twin without GDIR, and of replay over no replay, with intervals.
+
+Score arrays are ``(runs, tasks)``: one column per environment, one row per seed (or instance).
+A seed-invariant cell (no random draw in any run of trial 0) is reported once as such: its
+value is the value of every seed, so its score array repeats it.
+
+The bootstrap is rliable's (``rliable.library.StratifiedBootstrap`` and
+``StratifiedIndependentBootstrap`` over arch's percentile interval), vectorised: rliable draws
+each resample's indices with ``np.random.choice(runs, shape)`` from numpy's global generator and
+arch calls the metric once per resample, which costs seconds per interval; here all resample
+indices come from the same generator in the same order (seeded per estimate from the
+estimate's name, so that reruns and any order of computation give the same numbers) and the
+metric is evaluated on all resamples at once.  ``tests/test_robustness.py`` checks the
+intervals against ``rliable.library.get_interval_estimates`` itself.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+REPS = 2000
+"""Bootstrap resamples per interval."""
+CI_SIZE = 0.95
+
+
+def _seed(name: str) -> int:
+    return zlib.crc32(name.encode())
+
+
+def _percentile_interval(values: np.ndarray) -> tuple[float, float]:
+    """arch's two-sided percentile interval of bootstrap values (``conf_int(method='percentile')``)."""
+    alpha = (1.0 - CI_SIZE) / 2
+    lo, hi = np.percentile(values, [100 * alpha, 100 * (1.0 - alpha)])
+    return float(lo), float(hi)
+
+
+def _resample_indices(runs: int, shape: tuple[int, ...], reps: int, arrays: int = 1) -> np.ndarray:
+    """Indices of ``reps`` resamples, drawn as rliable draws them (``np.random.choice``, global)."""
+    return np.random.choice(runs, (reps, arrays, *shape), replace=True)
+
+
+def iqm_batch(samples: np.ndarray) -> np.ndarray:
+    """IQM (``scipy.stats.trim_mean(x, 0.25, axis=None)``) of each resample ``samples[r]``."""
+    flat = np.sort(samples.reshape(samples.shape[0], -1), axis=1)
+    n = flat.shape[1]
+    cut = int(0.25 * n)
+    return flat[:, cut : n - cut].mean(axis=1)
+
+
+def mean_batch(samples: np.ndarray) -> np.ndarray:
+    return samples.reshape(samples.shape[0], -1).mean(axis=1)
+
+
+def _poi_batch(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """P(X > Y) + P(X = Y)/2 per task, averaged over tasks, for each resample.
+
+    ``x``: (reps, runs_x, tasks), ``y``: (reps, runs_y, tasks).  A task whose two samples are
+    identical arrays counts 0.5 (rliable's rule), otherwise the Mann-Whitney U over m*n.
+    """
+    gt = (x[:, :, None, :] > y[:, None, :, :]).sum(axis=(1, 2))
+    eq = (x[:, :, None, :] == y[:, None, :, :]).sum(axis=(1, 2))
+    p = (gt + 0.5 * eq) / (x.shape[1] * y.shape[1])
+    if x.shape[1] == y.shape[1]:
+        p = np.where(np.all(x == y, axis=1), 0.5, p)
+    return p.mean(axis=1)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A point estimate with its stratified-bootstrap interval."""
+
+    value: float
+    lo: float
+    hi: float
+    n: int
+    """Runs (seeds or instances) per task behind the estimate."""
+
+    def contains(self, x: float) -> bool:
+        return self.lo <= x <= self.hi
+
+
+def interval(scores: np.ndarray, metric: str, name: str, reps: int = REPS) -> Estimate:
+    """``metric`` (``iqm`` or ``mean``) of ``scores`` (runs x tasks) with its 95 % interval.
+
+    Equal to ``rly.get_interval_estimates({name: scores}, func, reps=reps)`` after
+    ``np.random.seed(crc32(name))``, with func rliable's ``aggregate_iqm`` or the mean.
+    """
+    scores = np.asarray(scores, dtype=np.float64)
+    if scores.ndim == 1:
+        scores = scores[:, None]
+    batch = iqm_batch if metric == "iqm" else mean_batch
+    point = float(batch(scores[None])[0])
+    state = np.random.get_state()
+    try:
+        np.random.seed(_seed(name))
+        idx = _resample_indices(scores.shape[0], scores.shape, reps)[:, 0]
+    finally:
+        np.random.set_state(state)
+    tasks = np.arange(scores.shape[1])[None, None, :]
+    lo, hi = _percentile_interval(batch(scores[idx, tasks]))
+    return Estimate(point, lo, hi, scores.shape[0])
+
+
+def probability_of_improvement(x: np.ndarray, y: np.ndarray, name: str, reps: int = REPS) -> Estimate:
+    """P(X > Y) (higher scores better) over runs, averaged over tasks, with its 95 % interval.
+
+    ``x``, ``y``: (runs, tasks).  Equal to rliable's ``probability_of_improvement`` through
+    ``get_interval_estimates({name: (x, y)}, ...)`` after ``np.random.seed(crc32(name))``.
+    """
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    if x.ndim == 1:
+        x, y = x[:, None], y[:, None]
+    point = float(_poi_batch(x[None], y[None])[0])
+    state = np.random.get_state()
+    try:
+        np.random.seed(_seed(name))
+        if x.shape == y.shape:
+            both = _resample_indices(x.shape[0], x.shape, reps, arrays=2)
+            ix, iy = both[:, 0], both[:, 1]
+        else:  # rliable draws x's then y's indices per resample
+            ix = np.empty((reps, *x.shape), dtype=np.int64)
+            iy = np.empty((reps, *y.shape), dtype=np.int64)
+            for r in range(reps):
+                ix[r] = np.random.choice(x.shape[0], x.shape, replace=True)
+                iy[r] = np.random.choice(y.shape[0], y.shape, replace=True)
+    finally:
+        np.random.set_state(state)
+    tx = np.arange(x.shape[1])[None, None, :]
+    lo, hi = _percentile_interval(_poi_batch(x[ix, tx], y[iy, tx]))
+    return Estimate(point, lo, hi, min(x.shape[0], y.shape[0]))
+
+
+# --- the robustness report ------------------------------------------------------------------
+
+GDIR_TWINS = (
+    ("go-explore-gdir", "go-explore"),
+    ("go-explore-count-gdir", "go-explore-count"),
+    ("explore-count-gdir", "explore-count"),
+)
+
+
+def _paper_first_solve(published: dict, table: int, label: str) -> float | None:
+    """The paper's first solve run of a row, unsolved as the run budget (None if not printed)."""
+    value = published.get((table, label, "First Solve Run"))
+    if value is None:
+        return None
+    return 100.0 if value.strip() == "-" else float(value)
+
+
+def base_rows():
+    """``(table, row label, cell)`` of every base cell of the robustness grid, in paper order."""
+    from gdir import experiments as ex
+
+    rows = []
+    for table in sorted(ex.AGENT_TABLES):
+        for label, cell in ex.table_rows(table):
+            rows.append((table, label, cell))
+    return rows
+
+
+def _scores(frame, column: str) -> np.ndarray:
+    return frame[column].astype("float64").to_numpy()
+
+
+def variation(frame, cell, seeds: int, instances: int):
+    """The seed and instance sub-frames of a base cell, and whether trial 0 is seed-invariant.
+
+    Seeds are trials 1..seeds on the paper's instance; instances are 2..instances+1 at trial 0.
+    A seed-invariant cell has no seed rows: its trial-0 row stands for every seed.
+    """
+    from gdir import experiments as ex
+
+    same = (frame["agent"] == cell.agent) & (frame["replay"] == cell.replay) & (frame["env_base"] == cell.env)
+    rows = frame[same]
+    trial0 = rows[(rows["instance"] == 1) & (rows["trial"] == 0)]
+    if trial0.empty:
+        return None, None, None, None
+    t0 = trial0.iloc[0]
+    invariant = bool(t0["seed_invariant"]) if not _isna(t0["seed_invariant"]) else False
+    by_seed = rows[(rows["instance"] == 1) & (rows["trial"] >= 1) & (rows["trial"] <= seeds)]
+    if invariant:
+        by_seed = trial0.loc[trial0.index.repeat(seeds)]
+    by_instance = None
+    if ex.has_instances(cell.env):
+        by_instance = rows[(rows["trial"] == 0) & (rows["instance"] >= 2) & (rows["instance"] <= instances + 1)]
+    return t0, invariant, by_seed, by_instance
+
+
+def _isna(x) -> bool:
+    import pandas as pd
+
+    return x is None or x is pd.NA or (isinstance(x, float) and np.isnan(x))
+
+
+def cell_stats(sub, name: str) -> dict | None:
+    """IQM of first solve run, mean solve rate, IQM of min steps (solved only) over ``sub``'s rows."""
+    if sub is None or len(sub) == 0:
+        return None
+    out = {
+        "n": len(sub),
+        "first_solve": interval(_scores(sub, "first_solve_run_budget"), "iqm", f"{name}/first"),
+        "solve_rate": interval(_scores(sub, "solve_rate"), "mean", f"{name}/rate"),
+        "min_steps": None,
+        "solved_cells": int((sub["solve_count"] > 0).sum()),
+    }
+    steps = _scores(sub[sub["solve_count"] > 0], "steps_min")
+    if len(steps) >= 2:
+        out["min_steps"] = interval(steps, "iqm", f"{name}/steps")
+    return out
+
+
+def robustness_report(frame, published: dict, seeds: int, instances: int) -> dict:
+    """Every base cell's paper value, trial-0 value and its seed and instance statistics,
+    plus the probabilities of improvement; a plain dict ready for rendering or JSON."""
+    cells = []
+    for table, label, cell in base_rows():
+        t0, invariant, by_seed, by_instance = variation(frame, cell, seeds, instances)
+        if t0 is None:
+            continue
+        name = cell.id
+        entry = {
+            "table": table,
+            "row": label,
+            "env": cell.env,
+            "agent": cell.agent,
+            "replay": cell.replay,
+            "paper": _paper_first_solve(published, table, label),
+            "ours": int(t0["first_solve_run_budget"]),
+            "ours_solved": int(t0["solve_count"]) > 0,
+            "draws": None if _isna(t0["random_draws"]) else int(t0["random_draws"]),
+            "seed_invariant": invariant,
+            "seeds": cell_stats(by_seed, f"{name}/seeds"),
+            "instances": cell_stats(by_instance, f"{name}/instances") if by_instance is not None else "one",
+        }
+        cells.append(entry)
+    return {"seeds": seeds, "instances": instances, "reps": REPS, "cells": cells,
+            "improvements": improvements(frame, seeds, instances)}
+
+
+def _score_column(sub, n: int):
+    """-first_solve_run_budget of ``sub`` (higher is better) as an (n, 1) array, or None."""
+    if sub is None or len(sub) < n or n == 0:
+        return None
+    return -_scores(sub, "first_solve_run_budget")[:n][:, None]
+
+
+def improvements(frame, seeds: int, instances: int) -> list[dict]:
+    """P(first solve sooner) of GDIR over its twin and of replay over no replay, per environment.
+
+    Over seeds and over instances; the comparison uses the runs both sides have.
+    """
+    from gdir import experiments as ex
+
+    by_key = {}
+    for table, _, cell in base_rows():
+        by_key[(cell.env, cell.agent, cell.replay)] = (table, cell)
+    pairs = []
+    for (env, agent, replay), (table, cell) in by_key.items():
+        for better, worse in GDIR_TWINS:
+            if agent == better and (env, worse, replay) in by_key:
+                pairs.append(("GDIR", env, replay, better, worse, (env, better, replay), (env, worse, replay)))
+        if replay and agent in ex.GO_EXPLORE_AGENTS and (env, agent, False) in by_key:
+            pairs.append(("replay", env, True, agent, agent, (env, agent, True), (env, agent, False)))
+    out = []
+    for kind, env, replay, a, b, key_a, key_b in pairs:
+        ca, cb = by_key[key_a][1], by_key[key_b][1]
+        va = variation(frame, ca, seeds, instances)
+        vb = variation(frame, cb, seeds, instances)
+        rec = {"kind": kind, "env": env, "replay": replay, "x": a, "y": b}
+        for axis, pos in (("seeds", 2), ("instances", 3)):
+            sa, sb = va[pos], vb[pos]
+            n = min(len(sa), len(sb)) if sa is not None and sb is not None else 0
+            xa, xb = _score_column(sa, n), _score_column(sb, n)
+            name = f"{kind}/{env}/{a}/{b}/{replay}/{axis}"
+            rec[axis] = None if xa is None or xb is None else probability_of_improvement(xa, xb, name)
+        out.append(rec)
+    return out
+
+
+# --- rendering ------------------------------------------------------------------------------
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.1f}" if x != int(x) else f"{int(x)}"
+
+
+def _est(e: Estimate | None, pct: bool = False) -> str:
+    if e is None:
+        return "n/a"
+    if pct:
+        return f"{100 * e.value:.0f}% [{100 * e.lo:.0f}, {100 * e.hi:.0f}]"
+    return f"{_fmt(e.value)} [{_fmt(e.lo)}, {_fmt(e.hi)}]"
+
+
+def _inside(stats, paper) -> str:
+    if paper is None or not isinstance(stats, dict):
+        return ""
+    return "yes" if stats["first_solve"].contains(paper) else "**no**"
+
+
+def _seed_cell(entry) -> list[str]:
+    s = entry["seeds"]
+    if entry["seed_invariant"]:
+        e = s["first_solve"] if s else None
+        return ["seed-invariant", _est(e), _est(s["solve_rate"], True) if s else "", _est(s["min_steps"]) if s else "",
+                _inside(s, entry["paper"])]
+    if s is None:
+        return ["0", "?", "", "", ""]
+    return [str(s["n"]), _est(s["first_solve"]), _est(s["solve_rate"], True), _est(s["min_steps"]),
+            _inside(s, entry["paper"])]
+
+
+def _instance_cell(entry) -> list[str]:
+    s = entry["instances"]
+    if s == "one":
+        return ["one instance", "", "", "", ""]
+    if s is None:
+        return ["0", "?", "", "", ""]
+    return [str(s["n"]), _est(s["first_solve"]), _est(s["solve_rate"], True), _est(s["min_steps"]),
+            _inside(s, entry["paper"])]
+
+
+HEADER = [
+    "Table", "Environment", "Agent", "Paper", "Ours (trial 0)",
+    "Seeds", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper inside",
+    "Instances", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper inside",
+]
+
+
+def _rows(report) -> list[list[str]]:
+    rows = []
+    for e in report["cells"]:
+        agent = e["row"] + ("" if e["replay"] or e["agent"] in ("random", "td-train", "td-test", "q-train", "q-test")
+                            else " (no replay)")
+        paper = "" if e["paper"] is None else _fmt(e["paper"])
+        rows.append([str(e["table"]), e["env"], agent, paper, _fmt(e["ours"])] + _seed_cell(e) + _instance_cell(e))
+    return rows
+
+
+def _summary_lines(report) -> list[str]:
+    cells = report["cells"]
+    n_inv = sum(e["seed_invariant"] for e in cells)
+    seeded = [e for e in cells if isinstance(e["seeds"], dict) and e["paper"] is not None and not e["seed_invariant"]]
+    outside_s = [e for e in seeded if not e["seeds"]["first_solve"].contains(e["paper"])]
+    inst = [e for e in cells if isinstance(e["instances"], dict) and e["paper"] is not None]
+    outside_i = [e for e in inst if not e["instances"]["first_solve"].contains(e["paper"])]
+    seed_n = sorted({e["seeds"]["n"] for e in seeded})
+    inst_n = sorted({e["instances"]["n"] for e in inst})
+    return [
+        f"- {len(cells)} paper cells (Tables 8-19, 25-35, 37, 38); {n_inv} are seed-invariant (no random draw in "
+        f"any of their runs: every seed gives the trial-0 result, so they are reported once).",
+        f"- Over seeds (trials 1-{report['seeds']}; runs per cell present: {', '.join(map(str, seed_n)) or 'none'}): "
+        f"the paper's first solve run lies outside the 95% interval of the IQM for {len(outside_s)} of "
+        f"{len(seeded)} seed-dependent cells.",
+        f"- Over instances (2-{report['instances'] + 1}; present: {', '.join(map(str, inst_n)) or 'none'}): outside for "
+        f"{len(outside_i)} of {len(inst)} cells. Walled Maze, Towers of Hanoi and Nim have one instance (fixed "
+        f"structure and start).",
+    ]
+
+
+def _improvement_rows(report) -> list[list[str]]:
+    rows = []
+    for r in report["improvements"]:
+        what = f"{r['x']} over {r['y']}" if r["kind"] == "GDIR" else f"{r['x']}: replay over no replay"
+        rows.append([r["kind"], r["env"], what + ("" if r["replay"] or r["kind"] == "replay" else " (no replay)"),
+                     _poi(r["seeds"]), _poi(r["instances"])])
+    return rows
+
+
+def _poi(e: Estimate | None) -> str:
+    if e is None:
+        return ""
+    verdict = " (better)" if e.lo > 0.5 else " (worse)" if e.hi < 0.5 else ""
+    return f"{e.value:.2f} [{e.lo:.2f}, {e.hi:.2f}]{verdict} n={e.n}"
+
+
+POI_HEADER = ["Comparison", "Environment", "X over Y", "P(X solves first sooner), seeds", "instances"]
+
+
+def render_md(report) -> str:
+    from gdir.tables import md_escape
+
+    def table(header, rows):
+        lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        lines += ["| " + " | ".join(md_escape(c) if "**" not in c else c for c in row) + " |" for row in rows]
+        return lines
+
+    out = [
+        "# Robustness: the paper's cells over other seeds and other environment instances",
+        "",
+        "Generated by `gdir robustness` (`snakemake -j2 robustness`) from the cached results; statistics as in "
+        "rliable (Agarwal et al., 2021): interquartile mean (IQM) with a stratified-bootstrap 95% interval "
+        f"({report['reps']} resamples, percentile method, fixed seeds). First solve run: an unsolved cell counts "
+        "as the run budget (100), the paper's rule for PPO averages. Solve rate: mean over seeds or instances. "
+        "Min steps: IQM over the cells that solved. 'Paper inside': whether the paper's first solve run lies in "
+        "the interval.",
+        "",
+        *_summary_lines(report),
+        "",
+        "## Per cell",
+        "",
+        *table(HEADER, _rows(report)),
+        "",
+        "## Probability of improvement",
+        "",
+        "P(X's first solve run is earlier than Y's) over seeds and over instances (rliable's probability of "
+        "improvement on -first solve run; 0.5 = no difference). '(better)' / '(worse)': the 95% interval "
+        "excludes 0.5.",
+        "",
+        *table(POI_HEADER, _improvement_rows(report)),
+        "",
+    ]
+    return "\n".join(out)
+
+
+def render_tex(report) -> str:
+    from gdir.tables import tex_escape
+
+    def row(cells):
+        return " & ".join(tex_escape(c.replace("**", "")) for c in cells) + r" \\"
+
+    cols = "rllrr" + "rrrrl" + "rrrrl"
+    out = [
+        "% Robustness of the paper's cells over seeds and instances (gdir robustness); needs booktabs, longtable.",
+        r"{\scriptsize",
+        rf"\begin{{longtable}}{{{cols}}}",
+        r"\caption{First solve run over seeds and environment instances: IQM [95\% stratified-bootstrap CI], "
+        r"mean solve rate, IQM of min steps.}\\",
+        r"\toprule",
+        r" & & & & & \multicolumn{5}{c}{Seeds} & \multicolumn{5}{c}{Instances} \\",
+        r"\cmidrule(lr){6-10}\cmidrule(lr){11-15}",
+        row(["Table", "Environment", "Agent", "Paper", "Ours", "n", "IQM", "Solve rate", "Min steps", "Inside",
+             "n", "IQM", "Solve rate", "Min steps", "Inside"]),
+        r"\midrule",
+        r"\endhead",
+    ]
+    for r in _rows(report):
+        out.append(row(r))
+    out += [r"\bottomrule", r"\end{longtable}", "}", ""]
+    out += [
+        r"{\scriptsize",
+        r"\begin{longtable}{lllll}",
+        r"\caption{Probability that X solves first sooner than Y (rliable), 95\% CI.}\\",
+        r"\toprule",
+        row(POI_HEADER),
+        r"\midrule",
+        r"\endhead",
+    ]
+    for r in _improvement_rows(report):
+        out.append(row(r))
+    out += [r"\bottomrule", r"\end{longtable}", "}", ""]
+    return "\n".join(out)
+
+
+def main(args) -> int:
+    """``gdir robustness``: write robustness.md, .tex and .json from the results frame."""
+    import json
+    from dataclasses import asdict
+
+    from gdir.check import load_published
+    from gdir.frame import load_frame
+    from gdir.tables import write_text_atomic
+
+    frame = load_frame(args.results)
+    report = robustness_report(frame, load_published(args.published), args.seeds, args.instances)
+    write_text_atomic(args.out_md, render_md(report))
+    write_text_atomic(args.out_tex, render_tex(report))
+    if args.out_json:
+        def enc(o):
+            if isinstance(o, Estimate):
+                return asdict(o)
+            raise TypeError(type(o))
+
+        write_text_atomic(args.out_json, json.dumps(report, default=enc, indent=1, sort_keys=True) + "\n")
+    return 0
