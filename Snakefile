@@ -28,6 +28,7 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/check.smk"
 include: "workflow/rules/frame.smk"
 include: "workflow/rules/claims.smk"
+include: "workflow/rules/robustness.smk"
 
 
 rule all:

@@ -150,6 +150,41 @@ def cmd_verify(args) -> int:
     return 1 if bad else 0
 
 
+def cmd_seed_dependence(args) -> int:
+    """Which base cells of the robustness grid draw random numbers (from their trial-0 results)."""
+    import csv
+    import io
+
+    from gdir import experiments as ex
+    from gdir.results import ResultError, load_result, result_path
+    from gdir.tables import write_text_atomic
+
+    buf = io.StringIO()
+    out = csv.writer(buf, lineterminator="\n")
+    out.writerow(["cell", "runs", "draws", "seed_invariant"])
+    for cell in ex.robustness_base_cells():
+        path = result_path(args.results, cell.id)
+        try:
+            doc = load_result(path, cell.id)
+            invariant = ex.seed_invariant(doc)
+        except (ResultError, ValueError) as exc:
+            return _fail(f"{path}: {exc}" if isinstance(exc, ValueError) and not isinstance(exc, ResultError) else str(exc))
+        draws = sum(r["draws"] for r in doc["runs_detail"])
+        out.writerow([cell.id, len(doc["runs_detail"]), draws, "true" if invariant else "false"])
+    write_text_atomic(args.out, buf.getvalue())
+    return 0
+
+
+def cmd_robustness(args) -> int:
+    from gdir.results import ResultError
+    from gdir.robustness import main as robustness_main
+
+    try:
+        return robustness_main(args)
+    except ResultError as exc:
+        return _fail(str(exc))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = _Parser(prog="gdir", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -194,6 +229,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--results", default="results")
     p.add_argument("--out", default="paper_tables/cells.csv")
     p.set_defaults(func=cmd_frame)
+
+    p = sub.add_parser("seed-dependence", help="which robustness base cells draw random numbers (CSV)")
+    p.add_argument("--results", default="results")
+    p.add_argument("--out", default="paper_tables/seed_dependence.csv")
+    p.set_defaults(func=cmd_seed_dependence)
+
+    p = sub.add_parser("robustness", help="seed and instance robustness of the paper's cells (rliable)")
+    p.add_argument("--results", default="results")
+    p.add_argument("--published", default="paper_tables/published")
+    p.add_argument("--seeds", type=int, default=20, help="trials 1..SEEDS")
+    p.add_argument("--instances", type=int, default=20, help="instances 2..INSTANCES+1")
+    p.add_argument("--out-md", default="paper_tables/robustness.md")
+    p.add_argument("--out-tex", default="paper_tables/robustness.tex")
+    p.add_argument("--out-json", default="paper_tables/robustness.json")
+    p.set_defaults(func=cmd_robustness)
 
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
     p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")

@@ -271,7 +271,7 @@ def improvements(frame, seeds: int, instances: int) -> list[dict]:
     for table, _, cell in base_rows():
         by_key[(cell.env, cell.agent, cell.replay)] = (table, cell)
     pairs = []
-    for (env, agent, replay), (table, cell) in by_key.items():
+    for env, agent, replay in by_key:
         for better, worse in GDIR_TWINS:
             if agent == better and (env, worse, replay) in by_key:
                 pairs.append(("GDIR", env, replay, better, worse, (env, better, replay), (env, worse, replay)))
@@ -346,8 +346,8 @@ HEADER = [
 def _rows(report) -> list[list[str]]:
     rows = []
     for e in report["cells"]:
-        agent = e["row"] + ("" if e["replay"] or e["agent"] in ("random", "td-train", "td-test", "q-train", "q-test")
-                            else " (no replay)")
+        tabular = e["agent"] in ("random", "td-train", "td-test", "q-train", "q-test")
+        agent = e["row"] + ("" if e["replay"] or tabular else " (no replay)")
         paper = "" if e["paper"] is None else _fmt(e["paper"])
         rows.append([str(e["table"]), e["env"], agent, paper, _fmt(e["ours"])] + _seed_cell(e) + _instance_cell(e))
     return rows
@@ -377,9 +377,11 @@ def _summary_lines(report) -> list[str]:
 def _improvement_rows(report) -> list[list[str]]:
     rows = []
     for r in report["improvements"]:
-        what = f"{r['x']} over {r['y']}" if r["kind"] == "GDIR" else f"{r['x']}: replay over no replay"
-        rows.append([r["kind"], r["env"], what + ("" if r["replay"] or r["kind"] == "replay" else " (no replay)"),
-                     _poi(r["seeds"]), _poi(r["instances"])])
+        if r["kind"] == "GDIR":
+            what, agent = "GDIR over none", f"{r['y']}" + ("" if r["replay"] else " (no replay)")
+        else:
+            what, agent = "replay over none", r["x"]
+        rows.append([what, r["env"], agent, _poi(r["seeds"]), _poi(r["instances"])])
     return rows
 
 
@@ -390,7 +392,7 @@ def _poi(e: Estimate | None) -> str:
     return f"{e.value:.2f} [{e.lo:.2f}, {e.hi:.2f}]{verdict} n={e.n}"
 
 
-POI_HEADER = ["Comparison", "Environment", "X over Y", "P(X solves first sooner), seeds", "instances"]
+POI_HEADER = ["Comparison", "Environment", "Agent", "P(first solve sooner), seeds", "instances"]
 
 
 def render_md(report) -> str:
@@ -430,35 +432,37 @@ def render_md(report) -> str:
 
 
 def render_tex(report) -> str:
+    """The report as two longtables (booktabs, longtable); the min-steps columns stay in the Markdown."""
     from gdir.tables import tex_escape
 
     def row(cells):
         return " & ".join(tex_escape(c.replace("**", "")) for c in cells) + r" \\"
 
-    cols = "rllrr" + "rrrrl" + "rrrrl"
+    keep = [1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 14]  # HEADER without Table and the min-steps columns
     out = [
         "% Robustness of the paper's cells over seeds and instances (gdir robustness); needs booktabs, longtable.",
-        r"{\scriptsize",
-        rf"\begin{{longtable}}{{{cols}}}",
-        r"\caption{First solve run over seeds and environment instances: IQM [95\% stratified-bootstrap CI], "
-        r"mean solve rate, IQM of min steps.}\\",
+        r"{\tiny\setlength{\tabcolsep}{1pt}",
+        r"\begin{longtable}{rllrrrrrlrrrl}",
+        r"\caption{First solve run over seeds and environment instances: IQM [95\% stratified-bootstrap CI] "
+        r"and mean solve rate; unsolved counts as 100.}\\",
         r"\toprule",
-        r" & & & & & \multicolumn{5}{c}{Seeds} & \multicolumn{5}{c}{Instances} \\",
-        r"\cmidrule(lr){6-10}\cmidrule(lr){11-15}",
-        row(["Table", "Environment", "Agent", "Paper", "Ours", "n", "IQM", "Solve rate", "Min steps", "Inside",
-             "n", "IQM", "Solve rate", "Min steps", "Inside"]),
+        r" & & & & & \multicolumn{4}{c}{Seeds} & \multicolumn{4}{c}{Instances} \\",
+        r"\cmidrule(lr){6-9}\cmidrule(lr){10-13}",
+        row(["Table", "Environment", "Agent", "Paper", "Ours", "n", "IQM", "Solve rate", "Inside",
+             "n", "IQM", "Solve rate", "Inside"]),
         r"\midrule",
         r"\endhead",
     ]
+    short = {"seed-invariant": "inv.", "one instance": "one"}
     for r in _rows(report):
-        out.append(row(r))
+        out.append(row([short.get(r[i], r[i]) for i in keep]))
     out += [r"\bottomrule", r"\end{longtable}", "}", ""]
     out += [
         r"{\scriptsize",
         r"\begin{longtable}{lllll}",
         r"\caption{Probability that X solves first sooner than Y (rliable), 95\% CI.}\\",
         r"\toprule",
-        row(POI_HEADER),
+        row(["", "Environment", "Agent", "Seeds", "Instances"]),
         r"\midrule",
         r"\endhead",
     ]

@@ -233,7 +233,7 @@ def test_gdir_table_and_check_print_one_line(nim_root, tmp_path, name, field):
 
 @pytest.mark.skipif(not Path(SNAKEMAKE).exists(), reason="snakemake is not installed")
 def test_snakemake_table_rule_prints_the_line(tmp_path):
-    """``snakemake paper_tables/table_27.md`` over a truncated result: the rule fails and shows
+    """``snakemake paper_tables/table_27.md`` over an inconsistent result: the rule fails and shows
     the one line (Snakemake's own error block around it, no Python traceback)."""
     for name in ("Snakefile", "workflow", "gdir"):
         src = ROOT / name
@@ -246,7 +246,9 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
         dst = result_path(tmp_path / "results", cell.id)
         dst.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(RESULTS / f"{cell.id}.json", dst)
-    path = write_fault(tmp_path / "results", "truncated")
+    # A summary that no longer follows from its runs, code hash intact: the cell is not stale
+    # (a truncated file would be, and the DAG would recompute it), so the table rule must fail.
+    path = write_fault(tmp_path / "results", "runs-edited-summary-kept")
     for f in (tmp_path / "results").glob("**/*.json"):
         f.touch()  # newer than every module: Snakemake plans the table job only
     run_env = {**os.environ, "PYTHONPATH": str(tmp_path), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
@@ -265,5 +267,5 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
     rel = path.relative_to(tmp_path)
     lines = [ln for ln in out.splitlines() if ln.startswith("gdir: error: ")]
     assert len(lines) == 1, out
-    assert lines[0].startswith(f"gdir: error: {rel}: not a readable result JSON"), out
+    assert lines[0].startswith(f"gdir: error: {rel}: field 'summary.steps_"), out
     assert not (tmp_path / "paper_tables" / "table_27.md").exists()

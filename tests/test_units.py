@@ -29,7 +29,6 @@ from gdir.intrinsic import GDIR, NONE
 from gdir.rng import LegacyRandom
 
 
-
 def head(entry) -> list:
     """The first five archive fields, in the order of Eq. 1's arguments."""
     return [entry.reward, entry.intrinsic, entry.moves, entry.selected, entry.visits]

@@ -5,8 +5,11 @@ tables: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 
 runs: 100
 # paper (the authors' behaviour), clean (the algorithm as the text describes it) or paper-without:QUIRK[,QUIRK].
 fidelity: paper
-# Extra trials (seeds k*100+i, k = 1..N) of every discrete Go-Explore-variant cell, for the robustness study.
-robustness_trials: 0
+# The robustness study (`snakemake -j2 robustness`, outside `all`): trials 1..robustness_seeds
+# (run i of trial k seeded with k*100+i) of every paper cell that draws random numbers, and
+# instances 2..robustness_instances+1 of the unwalled mazes, Cart Pole and Mountain Car.
+robustness_seeds: 20
+robustness_instances: 20
 # Compute PPO sets that are not in results/ yet (hours of CPU).  When false, Tables 3, 36 and 39
 # show the sets that have landed and '?' for the others.
 compute_ppo: false

@@ -32,6 +32,11 @@ def claims_paper_files(wildcards):
     return sorted({f"results/{c.id}.json" for c in cells} | present)
 
 
+def clean_code_inputs(wildcards):
+    """Invalidation by content for the clean cells (common.smk: cell_code_inputs)."""
+    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards)
+
+
 if RESULTS != CLEAN_RESULTS:
 
     rule clean_cell:

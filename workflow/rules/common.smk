@@ -84,7 +84,11 @@ def cell_code_inputs(wildcards):
     an existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
     long-used checkout plan the same (the default profile sets `rerun-triggers: mtime`).
     """
-    path = Path(f"{RESULTS}/{wildcards.cell}.json")
+    return stale_code_inputs(Path(f"{RESULTS}/{wildcards.cell}.json"), wildcards)
+
+
+def stale_code_inputs(path, wildcards):
+    """The stamp a cached result at ``path`` reads when other code made it (cell_code_inputs)."""
     if not path.exists():
         return []
     current = cell_code_hash(wildcards)
@@ -121,17 +125,8 @@ def table_files():
     return [f"{TABLES}/table_{n:02d}.{fmt}" for n in config["tables"] for fmt in ("md", "tex")]
 
 
-def robustness_files():
-    cells = []
-    for k in range(1, config["robustness_trials"] + 1):
-        for c in ex.discrete_cells():
-            if c.family == "go-explore" and c.random_range is None:
-                cells.append(ex.Cell(c.env, c.agent, c.replay, k))
-    return [result_file(c) for c in cells]
-
-
 def all_targets():
-    targets = table_files() + robustness_files()
+    targets = table_files()
     if DEFAULT:
         targets += ["paper_tables/diff.md", "paper_tables/diff.json"]
     return targets

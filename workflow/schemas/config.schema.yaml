@@ -14,11 +14,15 @@ properties:
   fidelity:
     type: string
     pattern: "^(paper|clean|paper-without:[a-z_]+(,[a-z_]+)*)$"
-  robustness_trials:
+  robustness_seeds:
     type: integer
     minimum: 0
-    maximum: 100
+    maximum: 99
+  robustness_instances:
+    type: integer
+    minimum: 0
+    maximum: 1000
   compute_ppo:
     type: boolean
-required: [tables, runs, fidelity, robustness_trials, compute_ppo]
+required: [tables, runs, fidelity, robustness_seeds, robustness_instances, compute_ppo]
 additionalProperties: false
