@@ -6,35 +6,6 @@
 # tabular agents and PPO have no quirk).  The audit also reads every result under results/
 # (trial 0, the robustness trials and instances that are present).
 
-CLEAN_RESULTS = "results-clean-r100"
-
-
-def claims_clean_files(wildcards):
-    from gdir.claims import clean_cell_ids
-
-    return [f"{CLEAN_RESULTS}/{cid}.json" for cid in clean_cell_ids()]
-
-
-def clean_code_inputs(wildcards):
-    """cell_code_inputs (common.smk) for a clean result: stale when made by other code."""
-    path = Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json")
-    if not path.exists():
-        return []
-    current = cell_code_hash(wildcards)
-    if recorded_code_hash(path) == current:
-        return []
-    return [code_stamp(current, path)]
-
-
-def claims_paper_files(wildcards):
-    cells = [c for c in ex.discrete_cells() + ex.continuous_cells() + ex.ppo_cells() if wanted(c)]
-    present = {str(p) for p in Path("results").glob("**/*.json")}
-    return sorted({f"results/{c.id}.json" for c in cells} | present)
-
-
-def clean_code_inputs(wildcards):
-    """Invalidation by content for the clean cells (common.smk: cell_code_inputs)."""
-    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards)
 
 
 if RESULTS != CLEAN_RESULTS:

@@ -130,3 +130,45 @@ def all_targets():
     if DEFAULT:
         targets += ["paper_tables/diff.md", "paper_tables/diff.json"]
     return targets
+
+
+# --- claims audit (workflow/rules/claims.smk) ---
+
+CLEAN_RESULTS = "results-clean-r100"
+
+
+def claims_clean_files(wildcards):
+    from gdir.claims import clean_cell_ids
+
+    return [f"{CLEAN_RESULTS}/{cid}.json" for cid in clean_cell_ids()]
+
+
+def claims_paper_files(wildcards):
+    cells = [c for c in ex.discrete_cells() + ex.continuous_cells() + ex.ppo_cells() if wanted(c)]
+    present = {str(p) for p in Path("results").glob("**/*.json")}
+    return sorted({f"results/{c.id}.json" for c in cells} | present)
+
+
+def clean_code_inputs(wildcards):
+    """cell_code_inputs (common.smk) for a clean result: stale when made by other code."""
+    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards)
+
+
+# --- robustness study (workflow/rules/robustness.smk) ---
+
+
+def results_root(wildcards):
+    """The results folder of this run's fidelity and runs (RESULTS)."""
+    return RESULTS
+
+
+def robustness_cell_files(wildcards):
+    """Result files of the robustness grid, planned from the seed-dependence verdicts."""
+    import csv
+
+    with open(checkpoints.seed_dependence.get().output[0], newline="") as fh:
+        dependent = {r["cell"] for r in csv.DictReader(fh) if r["seed_invariant"] == "false"}
+    cells = ex.robustness_cells(
+        lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"]
+    )
+    return [result_file(c) for c in cells]

@@ -13,24 +13,14 @@ checkpoint seed_dependence:
         f"{TABLES}/seed_dependence.csv",
     input:
         [result_file(c) for c in ex.robustness_base_cells()],
+    params:
+        results=results_root,
     conda:
         "../envs/gdir.yaml"
     log:
         f"logs/seed_dependence{TAG}.log",
     shell:
-        "gdir seed-dependence --results {RESULTS} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
-
-
-def robustness_cell_files(wildcards):
-    """Result files of the robustness grid, planned from the seed-dependence verdicts."""
-    import csv
-
-    with open(checkpoints.seed_dependence.get().output[0], newline="") as fh:
-        dependent = {r["cell"] for r in csv.DictReader(fh) if r["seed_invariant"] == "false"}
-    cells = ex.robustness_cells(
-        lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"]
-    )
-    return [result_file(c) for c in cells]
+        "gdir seed-dependence --results {params.results} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
 
 
 rule robustness:
@@ -43,6 +33,7 @@ rule robustness:
         verdicts=f"{TABLES}/seed_dependence.csv",
         code="gdir/robustness.py",
     params:
+        results=RESULTS,
         seeds=config["robustness_seeds"],
         instances=config["robustness_instances"],
     conda:
@@ -50,5 +41,5 @@ rule robustness:
     log:
         f"logs/robustness{TAG}.log",
     shell:
-        "gdir robustness --results {RESULTS} --seeds {params.seeds} --instances {params.instances}"
+        "gdir robustness --results {params.results} --seeds {params.seeds} --instances {params.instances}"
         " --out-md {output.md} --out-tex {output.tex} --out-json {output.json} > {log} 2>&1 || (cat {log}; exit 1)"
