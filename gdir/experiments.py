@@ -188,6 +188,10 @@ def verification_sample(results_root="results") -> list[Cell]:
         "cartpole-50r/go-explore-count/replay/trial-0",
         "mountaincar-repeat/go-explore-gdir/replay/trial-0",
         "mountaincar/random/no-replay/trial-0",
+        # the robustness grid: another seed, another maze layout, another start state
+        "walled-maze-10/go-explore/replay/trial-3",
+        "unwalled-maze-20-l3/go-explore-count-gdir/replay/trial-0",
+        "cartpole-50-s2/explore-count-gdir/replay/trial-0",
     ]
     cells = [parse_cell(i) for i in ids]
     for agent in PPO_AGENTS:
