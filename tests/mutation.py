@@ -158,8 +158,10 @@ def mutations(node: ast.AST, docstrings: set[int]) -> list[str]:
         out += [f"dropkw{i}" for i, kw in enumerate(node.keywords) if kw.arg is not None]
     if isinstance(node, SIMPLE_STMTS) and id(node) not in docstrings:
         out.append("pass")
-    if isinstance(node, ast.Return) and node.value is not None and not (
-        isinstance(node.value, ast.Constant) and node.value.value is None
+    if (
+        isinstance(node, ast.Return)
+        and node.value is not None
+        and not (isinstance(node.value, ast.Constant) and node.value.value is None)
     ):
         out.append("return-none")
     return out
@@ -323,6 +325,7 @@ def mutate_module(module: str, scratch: Path, timeout: float, only: set[int] | N
         raise SystemExit(f"{module}: the tests fail without any mutation ({status}); fix them first")
     log(f"{module}: {len(found)} mutants, tests {' '.join(tests)} (clean run {secs:.1f} s)")
     out = []
+    t0 = time.monotonic()
     try:
         for ni, kind, m in found:
             if only is not None and m.index not in only:
@@ -335,6 +338,8 @@ def mutate_module(module: str, scratch: Path, timeout: float, only: set[int] | N
             target.write_text(text)
             m.status, m.seconds = run_tests(scratch, tests, timeout)
             out.append(m)
+            if len(out) % 50 == 0:
+                log(f"  ... {len(out)} of {len(found)} ({time.monotonic() - t0:.0f} s)")
             if m.status == "survived":
                 log(f"  SURVIVED #{m.index} {module}:{m.line}:{m.col} {m.kind}: {m.source_line}")
     finally:
@@ -380,7 +385,9 @@ def main(argv: list[str] | None = None) -> int:
             ms = mutate_module(module, scratch, args.timeout, only, log)
             counts = {s: sum(m.status == s for m in ms) for s in ("killed", "timeout", "survived", "invalid")}
             secs = time.monotonic() - m0
-            log(f"{module}: {len(ms)} mutants: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + f" ({secs:.0f} s)")
+            log(
+                f"{module}: {len(ms)} mutants: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + f" ({secs:.0f} s)"
+            )
             report[module] = {"counts": counts, "seconds": round(secs, 1), "mutants": [asdict(m) for m in ms]}
     finally:
         shutil.rmtree(scratch.parent, ignore_errors=True)

@@ -26,15 +26,6 @@ def first_difference(name: str, ours: str, committed: str) -> str:
     return "\n".join(list(diff)[:12])
 
 
-@pytest.mark.parametrize("number", range(1, 40), ids=lambda n: f"table-{n:02d}")
-def test_committed_table_is_what_the_renderer_prints(number):
-    data = table_data(number, RESULTS)
-    for fmt in ("md", "tex"):
-        path = require_file(TABLES / f"table_{number:02d}.{fmt}", f"the committed Table {number} ({fmt})")
-        ours, committed = render(data, fmt), path.read_text()
-        assert ours == committed, first_difference(path.name, ours, committed)
-
-
 def test_committed_diff_is_what_the_gate_writes(tmp_path, capsys):
     for name in ("diff.md", "diff.json", "expected.json", "deviations.csv"):
         require_file(TABLES / name, f"the committed paper_tables/{name}")
@@ -53,3 +44,12 @@ def test_committed_diff_is_what_the_gate_writes(tmp_path, capsys):
     for name in ("diff.md", "diff.json"):
         ours, committed = (tmp_path / name).read_text(), (TABLES / name).read_text()
         assert ours == committed, first_difference(name, ours, committed)
+
+
+@pytest.mark.parametrize("number", range(1, 40), ids=lambda n: f"table-{n:02d}")
+def test_committed_table_is_what_the_renderer_prints(number):
+    data = table_data(number, RESULTS)
+    for fmt in ("md", "tex"):
+        path = require_file(TABLES / f"table_{number:02d}.{fmt}", f"the committed Table {number} ({fmt})")
+        ours, committed = render(data, fmt), path.read_text()
+        assert ours == committed, first_difference(path.name, ours, committed)
