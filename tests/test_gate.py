@@ -214,3 +214,27 @@ def test_escapers_work_in_one_pass():
     assert tex_escape("a\\_b") == r"a\textbackslash{}\_b"
     assert tex_escape(12) == "12" and md_escape(3.5) == "3.5"
     assert tex_escape("") == md_escape("") == ""
+
+
+# --- loading the published tables and the ledger --------------------------------------------
+
+
+def test_load_published_needs_tables(tmp_path):
+    from gdir.check import load_published
+
+    with pytest.raises(FileNotFoundError, match=str(tmp_path)):
+        load_published(tmp_path)
+    (tmp_path / "table_99.csv").write_text("table,row,column,value\n99,r,c,-\n99,r,d,4/100\n")
+    (tmp_path / "notes.csv").write_text("table,row,column,value\n98,x,y,1\n")  # not table_*.csv
+    assert load_published(tmp_path) == {(99, "r", "c"): "-", (99, "r", "d"): "4/100"}
+
+
+def test_load_ledger(tmp_path):
+    from gdir.check import load_ledger
+
+    assert load_ledger(tmp_path / "absent.csv") == {}
+    path = tmp_path / "deviations.csv"
+    path.write_text("table,row,column,cause,evidence\n3,A,*,why,where\n4,B,C,because,\n")
+    ledger = load_ledger(path)
+    assert set(ledger) == {(3, "A", "*"), (4, "B", "C")}
+    assert ledger[(3, "A", "*")]["cause"] == "why" and ledger[(4, "B", "C")]["evidence"] == ""
