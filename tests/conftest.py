@@ -93,3 +93,20 @@ def walled_maze_10_picture() -> list[str]:
         "....#...#.",
         "....#...#D",
     ]
+
+
+def mann_whitney_two_sided(ours: list[float], paper: list[float]) -> tuple[float, float]:
+    """(U of ``ours``, two-sided p) by hand: U counts pairs (ties 1/2); p from the normal
+    approximation with continuity and tie corrections (``math.erfc``, no scipy)."""
+    from collections import Counter
+    from math import erfc, sqrt
+
+    n1, n2 = len(ours), len(paper)
+    u = sum((a > b) + 0.5 * (a == b) for a in ours for b in paper)
+    n = n1 + n2
+    ties = sum(t**3 - t for t in Counter([*ours, *paper]).values())
+    var = n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1)))
+    if var == 0:
+        return u, 1.0
+    z = (abs(u - n1 * n2 / 2) - 0.5) / sqrt(var)
+    return u, min(1.0, erfc(z / sqrt(2)))

@@ -14,7 +14,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from conftest import require, run_gdir
+from conftest import mann_whitney_two_sided, require, run_gdir
 
 from gdir import experiments as ex
 from gdir.check import cell_name, equal_as_printed, ppo_row_test
@@ -291,8 +291,9 @@ def test_bless_refuses_a_mismatch(work):
 
 
 def test_ppo_rows_are_tested_as_distributions(base, tmp_path):
-    """Table 36 against whatever PPO sets are committed: a complete row is 'consistent' iff
-    p > 0.05 (else a mismatch), an incomplete row is 'missing'."""
+    """Table 36 against the committed PPO sets: a complete row is 'consistent' iff p > 0.05
+    (else a mismatch), with U and p recomputed here by hand from the result files and the
+    published sets; an incomplete row is 'missing'."""
     from gdir.check import classify, load_published
 
     published = load_published(PUBLISHED)
@@ -311,9 +312,14 @@ def test_ppo_rows_are_tested_as_distributions(base, tmp_path):
             assert classes == {"missing"}, row
             continue
         complete += 1
-        assert len(classes) == 1, row
-        p = rs[0]["test"]["p"]
-        assert 0.0 <= p <= 1.0
+        # the expectation, by hand from the files: first solve run of each set, unsolved = 100
+        ours = []
+        for c in cells:
+            first = json.loads((base / "results" / f"{c.id}.json").read_text())["summary"]["first_solve_run"]
+            ours.append(100.0 if first is None else float(first))
+        paper = [100.0 if t36[(36, row, str(k))] == "-" else float(t36[(36, row, str(k))]) for k in range(1, 11)]
+        u, p = mann_whitney_two_sided(ours, paper)
+        assert rs[0]["test"]["U"] == u and rs[0]["test"]["p"] == pytest.approx(p, rel=1e-9), row
         assert classes == {"consistent" if p > 0.05 else "mismatch"}, row
     require(complete > 0, "a complete committed PPO row of Table 36")
 

@@ -89,6 +89,14 @@ def hand_p(u: float, n1: int, n2: int, ties: list[int] = ()) -> float:
     return erfc(z / sqrt(2))
 
 
+def test_conftest_mann_whitney_is_the_same_hand_computation():
+    from conftest import mann_whitney_two_sided
+
+    assert mann_whitney_two_sided(OURS_77, PAPER_77) == (77, pytest.approx(P77, rel=1e-12))
+    ours, paper = [100.0] * 5 + [1.0, 2.0, 3.0, 4.0, 5.0], [100.0] * 10
+    assert mann_whitney_two_sided(ours, paper) == (25, pytest.approx(hand_p(25, 10, 10, [15]), rel=1e-12))
+
+
 def test_hand_p_matches_the_textbook_value():
     # z = 1.96 gives the familiar two-sided 0.05
     assert hand_p(50 + 0.5 + 1.96 * sqrt(175), 10, 10) == pytest.approx(0.04999579, abs=1e-8)

@@ -26,14 +26,15 @@ def first_difference(name: str, ours: str, committed: str) -> str:
     return "\n".join(list(diff)[:12])
 
 
-def test_committed_diff_is_what_the_gate_writes(tmp_path, capsys):
+def test_committed_diff_is_what_the_gate_writes(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(REPO)  # the report names result files as `gdir check` run at the root does
     for name in ("diff.md", "diff.json", "expected.json", "deviations.csv"):
         require_file(TABLES / name, f"the committed paper_tables/{name}")
     args = argparse.Namespace(
-        results=str(RESULTS),
-        published=str(TABLES / "published"),
-        expected=str(TABLES / "expected.json"),
-        ledger=str(TABLES / "deviations.csv"),
+        results="results",
+        published="paper_tables/published",
+        expected="paper_tables/expected.json",
+        ledger="paper_tables/deviations.csv",
         out_md=str(tmp_path / "diff.md"),
         out_json=str(tmp_path / "diff.json"),
         bless=False,
