@@ -6,6 +6,8 @@ only the grid, so that editing it never invalidates a cached result.
 
 from __future__ import annotations
 
+from functools import cache
+
 from gdir.cell import (  # noqa: F401  (re-exported)
     AGENT_PATTERNS,
     GO_EXPLORE_AGENTS,
@@ -247,6 +249,52 @@ def instance_env(env: str, instance: int) -> str:
     return env_id
 
 
+def door_reachable(env_id: str) -> bool:
+    """Whether the goal can be reached from the start (breadth first over the valid actions).
+
+    Drawn maze layouts can wall in the start or the door: seeds 10 (N = 10), 15 (N = 20), 2 and
+    9 (N = 100) among 2-21.  Such an instance tests no exploration; the robustness grid skips it.
+    """
+    from collections import deque
+
+    from gdir.envs import make_env
+
+    env = make_env(env_id)
+    if not hasattr(env, "door"):
+        return True
+    succ = env._succ
+    seen = {env.start}
+    queue = deque(seen)
+    while queue:
+        node = queue.popleft()
+        for _, nxt in succ.get(node, ()):
+            if nxt not in seen:
+                seen.add(nxt)
+                queue.append(nxt)
+    return env.door in seen
+
+
+@cache
+def instance_numbers(env: str, instances: int = ROBUSTNESS_INSTANCES) -> tuple[int, ...]:
+    """The robustness instances of a plain env id: the first ``instances`` numbers from 2 on
+    whose goal is reachable (:func:`door_reachable`); none for an environment with one instance."""
+    if not has_instances(env):
+        return ()
+    maze = env.startswith("unwalled-maze-")
+    out, s = [], 2
+    while len(out) < instances:
+        if not maze or door_reachable(instance_env(env, s)):
+            out.append(s)
+        s += 1
+    return tuple(out)
+
+
+def skipped_instances(env: str, instances: int = ROBUSTNESS_INSTANCES) -> list[int]:
+    """Instance numbers passed over by :func:`instance_numbers` (goal unreachable)."""
+    taken = instance_numbers(env, instances)
+    return [s for s in range(2, (taken[-1] if taken else 1) + 1) if s not in taken]
+
+
 def seed_cells(cell: Cell, seeds: int = ROBUSTNESS_SEEDS) -> list[Cell]:
     """Trials 1..seeds of a cell (run i of trial k seeded with ``k*100 + i``)."""
     from dataclasses import replace
@@ -255,12 +303,13 @@ def seed_cells(cell: Cell, seeds: int = ROBUSTNESS_SEEDS) -> list[Cell]:
 
 
 def instance_cells(cell: Cell, instances: int = ROBUSTNESS_INSTANCES) -> list[Cell]:
-    """Trial 0 of a cell on instances 2..instances+1 of its environment (none if it has one)."""
+    """Trial 0 of a cell on ``instances`` other instances of its environment (none if it has one).
+
+    The instances are :func:`instance_numbers`: 2, 3, ... skipping layouts whose goal is unreachable.
+    """
     from dataclasses import replace
 
-    if not has_instances(cell.env):
-        return []
-    return [replace(cell, env=instance_env(cell.env, s)) for s in range(2, instances + 2)]
+    return [replace(cell, env=instance_env(cell.env, s)) for s in instance_numbers(cell.env, instances)]
 
 
 def seed_invariant(result: dict) -> bool:

@@ -198,7 +198,8 @@ def variation(frame, cell, seeds: int, instances: int):
         by_seed = trial0.loc[trial0.index.repeat(seeds)]
     by_instance = None
     if ex.has_instances(cell.env):
-        by_instance = rows[(rows["trial"] == 0) & (rows["instance"] >= 2) & (rows["instance"] <= instances + 1)]
+        numbers = list(ex.instance_numbers(cell.env, instances))
+        by_instance = rows[(rows["trial"] == 0) & rows["instance"].isin(numbers)]
     return t0, invariant, by_seed, by_instance
 
 
@@ -249,7 +250,11 @@ def robustness_report(frame, published: dict, seeds: int, instances: int) -> dic
             "instances": cell_stats(by_instance, f"{name}/instances") if by_instance is not None else "one",
         }
         cells.append(entry)
-    return {"seeds": seeds, "instances": instances, "reps": REPS, "cells": cells,
+    from gdir import experiments as ex
+
+    envs = sorted({e["env"] for e in cells}, key=[c.env for _, _, c in base_rows()].index)
+    skipped = {env: ex.skipped_instances(env, instances) for env in envs if ex.skipped_instances(env, instances)}
+    return {"seeds": seeds, "instances": instances, "reps": REPS, "cells": cells, "skipped_instances": skipped,
             "improvements": improvements(frame, seeds, instances)}
 
 
@@ -362,16 +367,24 @@ def _summary_lines(report) -> list[str]:
     outside_i = [e for e in inst if not e["instances"]["first_solve"].contains(e["paper"])]
     seed_n = sorted({e["seeds"]["n"] for e in seeded})
     inst_n = sorted({e["instances"]["n"] for e in inst})
-    return [
+    lines = [
         f"- {len(cells)} paper cells (Tables 8-19, 25-35, 37, 38); {n_inv} are seed-invariant (no random draw in "
         f"any of their runs: every seed gives the trial-0 result, so they are reported once).",
         f"- Over seeds (trials 1-{report['seeds']}; runs per cell present: {', '.join(map(str, seed_n)) or 'none'}): "
         f"the paper's first solve run lies outside the 95% interval of the IQM for {len(outside_s)} of "
         f"{len(seeded)} seed-dependent cells.",
-        f"- Over instances (2-{report['instances'] + 1}; present: {', '.join(map(str, inst_n)) or 'none'}): outside for "
-        f"{len(outside_i)} of {len(inst)} cells. Walled Maze, Towers of Hanoi and Nim have one instance (fixed "
-        f"structure and start).",
+        f"- Over instances ({report['instances']} per environment; present: {', '.join(map(str, inst_n)) or 'none'}): "
+        f"outside for {len(outside_i)} of {len(inst)} cells. Walled Maze, Towers of Hanoi and Nim have one instance "
+        f"(fixed structure and start).",
     ]
+    skipped = report.get("skipped_instances") or {}
+    if skipped:
+        listed = "; ".join(f"{env}: {', '.join(f'-l{s}' for s in nums)}" for env, nums in skipped.items())
+        lines.append(
+            f"- Instances are numbered from 2; a drawn maze layout whose door cannot be reached from the start (the "
+            f"start or the door walled in by bricks) tests no exploration and is skipped, the next number taken: {listed}."
+        )
+    return lines
 
 
 def _improvement_rows(report) -> list[list[str]]:

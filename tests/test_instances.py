@@ -199,5 +199,34 @@ def test_robustness_grid_shape():
     inst = [c for c in cells if c.trial == 0]
     with_instances = [c for c in base if ex.has_instances(c.env)]
     assert len(inst) == 2 * len(with_instances) == 2 * (3 * 17 + 8 * 11)
-    assert {split_instance(c.env)[1] for c in inst} == {2, 3}
+    numbers = {c.env: split_instance(c.env)[1] for c in inst}
+    assert {n for e, n in numbers.items() if not e.startswith("unwalled-maze-100")} == {2, 3}
+    # unwalled-maze-100-l2 walls the door in: the grid skips it and takes 3 and 4
+    assert {n for e, n in numbers.items() if e.startswith("unwalled-maze-100")} == {3, 4}
+    assert not any(c.env == "unwalled-maze-100-l2" for c in inst)
     assert not any(c.env.startswith(("walled", "hanoi", "nim")) for c in inst)
+
+
+@pytest.mark.parametrize(
+    ("env_id", "reachable"),
+    [
+        ("unwalled-maze-10", True),
+        ("unwalled-maze-10-l10", False),  # the start is boxed in: no valid action at all
+        ("unwalled-maze-20-l15", False),
+        ("unwalled-maze-100-l2", False),
+        ("unwalled-maze-100-l9", False),
+        ("unwalled-maze-100-l3", True),
+        ("walled-maze-4", False),  # the paper's rule leaves no path at N = 4
+        ("walled-maze-10", True),
+        ("hanoi-3", True),
+    ],
+)
+def test_door_reachable(env_id, reachable):
+    assert ex.door_reachable(env_id) is reachable
+
+
+def test_instance_numbers_skip_unreachable_layouts():
+    assert ex.instance_numbers("unwalled-maze-100", 20) == tuple([3, 4, 5, 6, 7, 8] + list(range(10, 24)))
+    assert ex.skipped_instances("unwalled-maze-100", 20) == [2, 9]
+    assert ex.instance_numbers("cartpole-50", 3) == (2, 3, 4) and ex.skipped_instances("cartpole-50", 3) == []
+    assert ex.instance_numbers("walled-maze-10", 20) == ()
