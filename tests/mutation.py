@@ -149,7 +149,9 @@ def mutations(node: ast.AST, docstrings: set[int]) -> list[str]:
         out.append("ifexp-body")
         out.append("ifexp-orelse")
     if isinstance(node, ast.Tuple | ast.List | ast.Set) and len(node.elts) >= 2:
-        if not any(isinstance(e, ast.Starred) for e in node.elts) and isinstance(node.ctx, ast.Load):
+        if not any(isinstance(e, ast.Starred) for e in node.elts) and isinstance(
+            getattr(node, "ctx", ast.Load()), ast.Load
+        ):
             out += [f"drop{i}" for i in range(len(node.elts))]
             out += [f"swap{i}" for i in range(len(node.elts) - 1)]
     if isinstance(node, ast.Dict) and len(node.keys) >= 1 and None not in node.keys:
