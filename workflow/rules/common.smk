@@ -110,7 +110,7 @@ def wanted(cell):
 
 
 #: The renderer: a change of its code or templates re-renders every table (seconds).
-RENDERER = ["gdir/tables/__init__.py", *sorted(str(p) for p in Path("gdir/tables/templates").glob("*.j2"))]
+RENDERER = sorted(str(p) for p in [*Path("gdir/tables").glob("*.py"), *Path("gdir/tables/templates").glob("*.j2")])
 
 
 def table_inputs(wildcards):

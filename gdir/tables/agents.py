@@ -1,0 +1,78 @@
+"""Per-agent tables: one row per agent, six columns (Tables 8-19, 25-35, 37, 38)."""
+
+from __future__ import annotations
+
+from gdir import experiments as ex
+from gdir.results import load_results
+from gdir.tables.data import TableData
+from gdir.tables.format import MISSING, bold_best, fmt_int, fmt_steps
+
+AGENT_COLUMNS = ("Solve Rate", "First Solve Run", "Memory Size", "Avg", "Min", "Max")
+AGENT_GROUPS = (("Overall", 1), ("First Solve", 2), ("Steps to Solve", 3))
+AGENT_SUBHEAD = ("Solve Rate", "Run", "Memory size", "Avg", "Min", "Max")
+#: The bolding direction of each column: solve rate higher is better, the rest lower.
+AGENT_BETTER = (True, False, False, False, False, False)
+
+ENV_TITLES = {
+    "unwalled-maze-10": "Unwalled Maze 10x10",
+    "unwalled-maze-20": "Unwalled Maze 20x20",
+    "unwalled-maze-100": "Unwalled Maze 100x100",
+    "walled-maze-10": "Walled Maze 10x10",
+    "walled-maze-20": "Walled Maze 20x20",
+    "walled-maze-100": "Walled Maze 100x100",
+    "hanoi-3": "Towers of Hanoi with 3 disks",
+    "hanoi-7": "Towers of Hanoi with 7 disks",
+    "nim-11": "Nim with 11 matches",
+    "nim-21": "Nim with 21 matches",
+    "nim-1001": "Nim with 1001 matches",
+    "cartpole-50": "Cart Pole with 50 timesteps (binary reward)",
+    "cartpole-50r": "Cart Pole with 50 timesteps and repeated states (binary reward)",
+    "cartpole-100": "Cart Pole with 100 timesteps (binary reward)",
+    "cartpole-100r": "Cart Pole with 100 timesteps and repeated states (binary reward)",
+    "cartpole-175": "Cart Pole with 175 timesteps (binary reward)",
+    "cartpole-175r": "Cart Pole with 175 timesteps and repeated states (binary reward)",
+    "mountaincar": "Mountain Car (binary reward)",
+    "mountaincar-repeat": "Mountain Car with 10 repeated actions (binary reward)",
+}
+
+
+def agent_values(result: dict | None) -> list[str]:
+    """The six printed values of one per-agent row (Tables 5, 8-35, 37, 38)."""
+    if result is None:
+        return [MISSING] * 6
+    s = result["summary"]
+    mem = s["first_solve_memory"]
+    return [
+        f"{s['solve_count']}/{s['runs']}",
+        fmt_int(s["first_solve_run"]),
+        fmt_int(mem),
+        fmt_steps(s["steps_avg"]),
+        fmt_steps(s["steps_min"]),
+        fmt_steps(s["steps_max"]),
+    ]
+
+
+def results_of(cells, root) -> dict[str, dict]:
+    """The validated results of ``cells`` found under ``root`` (by cell id)."""
+    return load_results(root, [c.id for c in cells])
+
+
+def agent_table(number: int, root) -> TableData:
+    """Per-agent results of one environment (Tables 8-19, 25-35, 37, 38)."""
+    rows_cells = ex.table_rows(number)
+    res = results_of([c for _, c in rows_cells], root)
+    rows = [(label, agent_values(res.get(c.id))) for label, c in rows_cells]
+    env, replay = ex.AGENT_TABLES[number]
+    caption = f"Performance results for {ENV_TITLES[env]}" + ("" if replay else " (Without Hippocampal Replay)")
+    return TableData(
+        number,
+        caption,
+        "Agent",
+        list(AGENT_COLUMNS),
+        rows,
+        list(AGENT_GROUPS),
+        list(AGENT_SUBHEAD),
+        bold_best(rows, AGENT_BETTER),
+        kind="agents",
+        sources={(label, None): (c.id,) for label, c in rows_cells},
+    )

@@ -1,0 +1,53 @@
+"""Rendering a :class:`~gdir.tables.data.TableData` as LaTeX (booktabs) or Markdown through the
+jinja2 templates in ``templates/`` (``grid`` for every numeric table, ``spec`` for Tables 6, 7),
+and writing files atomically.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from gdir.tables.data import TableData
+from gdir.tables.format import md_escape, tex_escape
+
+
+def _jinja():
+    import jinja2
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
+        keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        undefined=jinja2.StrictUndefined,
+    )
+    env.filters["tex"] = tex_escape
+    env.filters["md"] = md_escape
+    return env
+
+
+def render(data: TableData, fmt: str) -> str:
+    """Render a table as ``md`` or ``tex``."""
+    if fmt not in ("md", "tex"):
+        raise ValueError(f"unknown format {fmt!r}; valid: md, tex")
+    template = _jinja().get_template(f"{'spec' if data.kind == 'spec' else 'grid'}.{fmt}.j2")
+    cells = [
+        (label, [(v, (ri, ci) in data.bold) for ci, v in enumerate(values)])
+        for ri, (label, values) in enumerate(data.rows)
+    ]
+    return template.render(t=data, cells=cells)
+
+
+def write_text_atomic(path, text: str) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
