@@ -233,8 +233,12 @@ def test_gdir_table_and_check_print_one_line(nim_root, tmp_path, name, field):
 
 @pytest.mark.skipif(not Path(SNAKEMAKE).exists(), reason="snakemake is not installed")
 def test_snakemake_table_rule_prints_the_line(tmp_path):
-    """``snakemake paper_tables/table_27.md`` over an inconsistent result: the rule fails and shows
-    the one line (Snakemake's own error block around it, no Python traceback)."""
+    """``snakemake paper_tables/table_27.md`` over a result whose runs were edited and summary
+    kept: the table rule fails and shows the one line (Snakemake's error block around it, no
+    Python traceback).  Every result records the current code hash, so no cell job is planned
+    (an unreadable file would be recomputed by the cell rule instead)."""
+    from gdir.cell import code_hash
+
     for name in ("Snakefile", "workflow", "gdir"):
         src = ROOT / name
         if src.is_dir():
@@ -243,14 +247,12 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
             shutil.copy2(src, tmp_path / name)
     shutil.copytree(ROOT / "paper_tables" / "published", tmp_path / "paper_tables" / "published")
     for _, cell in ex.table_rows(27):
-        dst = result_path(tmp_path / "results", cell.id)
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(RESULTS / f"{cell.id}.json", dst)
-    # A summary that no longer follows from its runs, code hash intact: the cell is not stale
-    # (a truncated file would be, and the DAG would recompute it), so the table rule must fail.
-    path = write_fault(tmp_path / "results", "runs-edited-summary-kept")
-    for f in (tmp_path / "results").glob("**/*.json"):
-        f.touch()  # newer than every module: Snakemake plans the table job only
+        doc = write_result(tmp_path / "results", cell, 100, 1, 5, 10.0, 10, 10)
+        doc["provenance"]["code_hash"] = code_hash(cell)
+        if cell.id == CID:
+            doc["runs_detail"][5]["steps"] += 3  # summary kept
+        result_path(tmp_path / "results", cell.id).write_text(json.dumps(doc))
+    path = result_path(tmp_path / "results", CID)
     run_env = {**os.environ, "PYTHONPATH": str(tmp_path), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
     proc = subprocess.run(
         [SNAKEMAKE, "-c1", "paper_tables/table_27.md"],
@@ -264,6 +266,7 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0, out
     assert "Traceback" not in out
+    assert "rule cell:" not in out
     rel = path.relative_to(tmp_path)
     lines = [ln for ln in out.splitlines() if ln.startswith("gdir: error: ")]
     assert len(lines) == 1, out
