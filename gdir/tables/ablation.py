@@ -40,6 +40,6 @@ def ablation_table(root) -> TableData:
         "Attribute",
         list(ABLATION_COLUMNS),
         rows,
-        [("", 1), ("Intrinsic Reward", 7)],
+        [("Intrinsic Reward", 7)],
         sources=cell_sources,
     )

@@ -23,6 +23,8 @@ class TableData:
     subhead: list[str] | None = None
     bold: set[tuple[int, int]] = field(default_factory=set)
     notes: list[str] = field(default_factory=list)
+    #: maze drawings below a specification table: (env id, lines)
+    drawings: list[tuple[str, list[str]]] = field(default_factory=list)
     kind: str = "grid"
     #: cell ids behind each printed value: ``(row, column)``, or ``(row, None)`` for a whole row
     sources: dict[tuple[str, str | None], tuple[str, ...]] = field(default_factory=dict)

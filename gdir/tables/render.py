@@ -11,6 +11,7 @@ from pathlib import Path
 
 from gdir.tables.data import TableData
 from gdir.tables.format import md_escape, tex_escape
+from gdir.tables.spec import spec_tex
 
 
 def _jinja():
@@ -25,6 +26,7 @@ def _jinja():
     )
     env.filters["tex"] = tex_escape
     env.filters["md"] = md_escape
+    env.filters["spec_tex"] = spec_tex
     return env
 
 
@@ -32,6 +34,11 @@ def render(data: TableData, fmt: str) -> str:
     """Render a table as ``md`` or ``tex``."""
     if fmt not in ("md", "tex"):
         raise ValueError(f"unknown format {fmt!r}; valid: md, tex")
+    if data.groups and sum(span for _, span in data.groups) != len(data.columns):
+        raise ValueError(
+            f"table {data.number}: column groups span {sum(s for _, s in data.groups)} columns, "
+            f"the table has {len(data.columns)}"
+        )
     template = _jinja().get_template(f"{'spec' if data.kind == 'spec' else 'grid'}.{fmt}.j2")
     cells = [
         (label, [(v, (ri, ci) in data.bold) for ci, v in enumerate(values)])
