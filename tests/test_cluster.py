@@ -22,6 +22,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import require
 
 from gdir import experiments as ex
 from gdir.results import load_result
@@ -36,8 +37,8 @@ START, STOP = ROOT / "tests/cluster/start-slurm.sh", ROOT / "tests/cluster/stop-
 
 #: The slice: every cell of Nim 11 (Table 27) and Towers of Hanoi 3 (Table 25), and Table 27.
 SLICE = [c.id for c in ex.discrete_cells() if c.env in ("nim-11", "hanoi-3")]
-#: The cells of the scancel test: one group job of six Hanoi cells.
-CANCEL = [c for c in SLICE if c.startswith("hanoi-3/")][:6]
+#: The cells of the scancel test: one group job of four Hanoi cells.
+CANCEL = [c for c in SLICE if c.startswith("hanoi-3/")][:4]
 TABLE = "paper_tables/table_27.md"
 #: The test polls SLURM fast (the profile's 20 s suits a real site); MinJobAge (600 s in
 #: start-slurm.sh) must stay >= 3 x this, or the plugin falls back to sacct.
@@ -46,9 +47,7 @@ SUBMITTED = re.compile(r"submitted with SLURM jobid (\d+)")
 
 
 def _unavailable(reason: str):
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"CI=true and {reason}")
-    pytest.skip(reason)
+    require(False, reason)  # fails under CI=true, else skips
 
 
 def _slurm_up() -> bool:
@@ -88,7 +87,10 @@ def scratch(tmp_path_factory, slurm):
     subprocess.run(["git", "clone", "-q", str(ROOT), str(dst)], check=True)
     changed = subprocess.run(
         ["git", "ls-files", "--modified", "--others", "--exclude-standard", "-z"],
-        cwd=ROOT, capture_output=True, text=True, check=True,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
     ).stdout.split("\0")
     for rel in filter(None, changed):
         src = ROOT / rel
@@ -178,18 +180,20 @@ def test_slice_through_slurm_equals_local(scratch):
     for c in SLICE:
         assert reference[c] == _committed(scratch, c), c
 
-    # The same cells through SLURM: 22 cells in two group jobs of 11, then the table.
+    # The same cells through SLURM, packed as the profile says: the 22 cells in one group job
+    # (two at a time), then the table in a second one.
     _remove(scratch, SLICE, TABLE)
     t0 = time.monotonic()
-    run = _snakemake(scratch, *_targets(SLICE, TABLE), "--profile", PROFILE, *FAST, "--group-components", "cells=11")
+    run = _snakemake(scratch, "--profile", PROFILE, *FAST, *_targets(SLICE, TABLE))
     wall = time.monotonic() - t0
     log = run.stdout + run.stderr
     assert run.returncode == 0, log
     print(f"slice of {len(SLICE)} cells + 1 table through SLURM: {wall:.0f} s wall")
 
     jobids = SUBMITTED.findall(log)
-    assert len(jobids) == 3, log  # two group jobs and one table job, not 23 jobs
-    assert len(re.findall(r"Group job cells", log)) == 2, log
+    assert len(jobids) == 2, log  # not 23 jobs
+    assert len(re.findall(r"Group job cells ", log)) == 1, log
+    assert len(re.findall(r"Group job tables ", log)) == 1, log
     run_id = re.search(r"SLURM run ID: (\S+)", log).group(1)
     for jobid in jobids:
         record = _job_record(jobid)  # the scheduler's own record of the job
@@ -215,9 +219,7 @@ def test_scancel_fails_the_job_and_a_rerun_completes_it(scratch):
     cmd += ["--group-components", f"cells={len(CANCEL)}"]
     log_path = scratch / "scancel-run.log"
     with open(log_path, "w") as log_file:
-        proc = subprocess.Popen(
-            cmd, cwd=scratch, env=_env(scratch), stdout=log_file, stderr=subprocess.STDOUT
-        )
+        proc = subprocess.Popen(cmd, cwd=scratch, env=_env(scratch), stdout=log_file, stderr=subprocess.STDOUT)
         try:
             # Wait until the one group job runs and has written some but not all of its cells.
             jobid, deadline = None, time.monotonic() + 300
@@ -258,28 +260,41 @@ def test_scancel_fails_the_job_and_a_rerun_completes_it(scratch):
     assert not _partial_files(scratch, CANCEL)
 
 
-def _job_stats(log: str) -> dict[str, int]:
-    stats = {}
-    for line in log.split("Job stats:", 1)[1].splitlines()[3:]:
-        m = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
-        if not m:
-            break
-        stats[m.group(1)] = int(m.group(2))
-    return stats
+def _cluster_jobs(log: str) -> dict[str, int]:
+    """What a dry run would submit: each group job, and each job outside a group (indented
+    `rule` lines are the components of a group); `all` has no command and runs locally."""
+    jobs = {}
+    for name in re.findall(r"Group job (\w+) ", log):
+        jobs[f"group {name}"] = jobs.get(f"group {name}", 0) + 1
+    for name in re.findall(r"^rule (\w+):", log, re.M):
+        if name != "all":
+            jobs[name] = jobs.get(name, 0) + 1
+    return jobs
 
 
 def test_whole_grid_submits_grouped_jobs(scratch):
     """`snakemake -n --profile workflow/profiles/slurm all --forceall`: the cells go in groups of
-    `group-components` (profile), not one cluster job per cell."""
+    `group-components` (the profile), the tables in one job; PPO sets one job each."""
     profile = yaml.safe_load((scratch / PROFILE / "config.yaml").read_text())
     per_group = profile["group-components"]["cells"]
+    n_cells = len(ex.discrete_cells() + ex.continuous_cells())  # every cell of rule `cell`
+
     dry = _snakemake(scratch, "-n", "--profile", PROFILE, "all", "--forceall", timeout=300)
     log = dry.stdout + dry.stderr
     assert dry.returncode == 0, log
-    stats = _job_stats(log)
-    cells = stats["cell"]
-    assert cells >= len(ex.discrete_cells())
-    groups = len(re.findall(r"Group job cells ", log))
-    assert groups == math.ceil(cells / per_group), (groups, cells, per_group)
-    assert groups < cells / 50
-    print(f"whole grid: {cells} cell jobs in {groups} cluster jobs of up to {per_group}")
+    assert re.search(rf"^cell\s+{n_cells}$", log, re.M), log
+    jobs = _cluster_jobs(log)
+    assert jobs == {"group cells": math.ceil(n_cells / per_group), "group tables": 1, "check": 1}, jobs
+    print(f"whole grid: {n_cells} cells, 39 tables and the gate in {sum(jobs.values())} cluster jobs: {jobs}")
+
+    dry = _snakemake(scratch, "-n", "--profile", PROFILE, "all", "--forceall", "--config", "compute_ppo=true")
+    log = dry.stdout + dry.stderr
+    assert dry.returncode == 0, log
+    jobs = _cluster_jobs(log)
+    assert jobs == {
+        "group cells": math.ceil(n_cells / per_group),
+        "group tables": 1,
+        "check": 1,
+        "ppo_set": len(ex.ppo_cells()),
+    }
+    print(f"with compute_ppo=true: {sum(jobs.values())} cluster jobs: {jobs}")
