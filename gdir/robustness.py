@@ -445,43 +445,60 @@ def render_md(report) -> str:
 
 
 def render_tex(report) -> str:
-    """The report as two longtables (booktabs, longtable); the min-steps columns stay in the Markdown."""
+    """The report as three longtables (booktabs, longtable): over seeds, over instances, and the
+    probabilities of improvement; the min-steps columns stay in the Markdown."""
+    import re
+
     from gdir.tables import tex_escape
 
     def row(cells):
         return " & ".join(tex_escape(c.replace("**", "")) for c in cells) + r" \\"
 
-    keep = [1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 14]  # HEADER without Table and the min-steps columns
-    out = [
-        "% Robustness of the paper's cells over seeds and instances (gdir robustness); needs booktabs, longtable.",
-        r"{\tiny\setlength{\tabcolsep}{1pt}",
-        r"\begin{longtable}{rllrrrrrlrrrl}",
-        r"\caption{First solve run over seeds and environment instances: IQM [95\% stratified-bootstrap CI] "
-        r"and mean solve rate; unsolved counts as 100.}\\",
-        r"\toprule",
-        r" & & & & & \multicolumn{4}{c}{Seeds} & \multicolumn{4}{c}{Instances} \\",
-        r"\cmidrule(lr){6-9}\cmidrule(lr){10-13}",
-        row(["Table", "Environment", "Agent", "Paper", "Ours", "n", "IQM", "Solve rate", "Inside",
-             "n", "IQM", "Solve rate", "Inside"]),
-        r"\midrule",
-        r"\endhead",
-    ]
+    def longtable(spec, caption, header, rows):
+        return [
+            r"{\tiny\setlength{\tabcolsep}{1pt}\setlength{\LTcapwidth}{\textwidth}",
+            rf"\begin{{longtable}}{{{spec}}}",
+            rf"\caption{{{caption}}}\\",
+            r"\toprule",
+            row(header),
+            r"\midrule",
+            r"\endhead",
+            *(row(r) for r in rows),
+            r"\bottomrule",
+            r"\end{longtable}",
+            "}",
+            "",
+        ]
+
     short = {"seed-invariant": "inv.", "one instance": "one"}
-    for r in _rows(report):
-        out.append(row([short.get(r[i], r[i]) for i in keep]))
-    out += [r"\bottomrule", r"\end{longtable}", "}", ""]
-    out += [
-        r"{\scriptsize",
-        r"\begin{longtable}{lllll}",
-        r"\caption{Probability that X solves first sooner than Y (rliable), 95\% CI.}\\",
-        r"\toprule",
-        row(["", "Environment", "Agent", "Seeds", "Instances"]),
-        r"\midrule",
-        r"\endhead",
-    ]
-    for r in _improvement_rows(report):
-        out.append(row(r))
-    out += [r"\bottomrule", r"\end{longtable}", "}", ""]
+    seeds, instances = [], []
+    for e, r in zip(report["cells"], _rows(report), strict=True):
+        head = [r[1], r[2].replace(" (no replay)", ", no rep."), r[3], r[4]]
+        seeds.append(head + [short.get(r[5], r[5]), r[6], r[7], r[9]])
+        if e["instances"] != "one":
+            instances.append(head + [r[10], r[11], r[12], r[14]])
+    header = ["Environment", "Agent", "Paper", "Ours", "n", "IQM [95% CI]", "Solve rate", "Inside"]
+    out = ["% Robustness of the paper's cells (gdir robustness); needs booktabs and longtable.", ""]
+    out += longtable(
+        "llrrrrrl",
+        r"First solve run over seeds (trials 1-%d): IQM with a stratified-bootstrap 95\%% interval, mean solve "
+        r"rate; unsolved = 100; inv. = seed-invariant." % report["seeds"],
+        header,
+        seeds,
+    )
+    out += longtable(
+        "llrrrrrl",
+        r"First solve run over %d environment instances (trial 0)." % report["instances"],
+        header,
+        instances,
+    )
+    out += longtable(
+        "lllll",
+        r"Probability of solving first sooner (rliable), 95\% interval.",
+        ["", "Environment", "Agent", "Seeds", "Instances"],
+        [[{"GDIR over none": "GDIR", "replay over none": "replay"}[r[0]], r[1], r[2], *(re.sub(r" n=\d+$", "", x) for x in r[3:])]
+         for r in _improvement_rows(report)],
+    )
     return "\n".join(out)
 
 

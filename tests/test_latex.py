@@ -21,7 +21,7 @@ from gdir.tables.spec import LOOKS_LIKE_MATH, TEX_MATH
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "paper_tables"
 #: What a paper needs to \input the tables (README, "The tables").
-PACKAGES = r"\usepackage{booktabs,array,tabularx,graphicx}"
+PACKAGES = r"\usepackage{booktabs,array,tabularx,graphicx,longtable}"
 
 
 def tex_files() -> list[Path]:
