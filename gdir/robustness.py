@@ -481,14 +481,14 @@ def render_tex(report) -> str:
     out = ["% Robustness of the paper's cells (gdir robustness); needs booktabs and longtable.", ""]
     out += longtable(
         "llrrrrrl",
-        r"First solve run over seeds (trials 1-%d): IQM with a stratified-bootstrap 95\%% interval, mean solve "
-        r"rate; unsolved = 100; inv. = seed-invariant." % report["seeds"],
+        f"First solve run over seeds (trials 1-{report['seeds']}): IQM with a stratified-bootstrap 95\\% "
+        "interval, mean solve rate; unsolved = 100; inv. = seed-invariant.",
         header,
         seeds,
     )
     out += longtable(
         "llrrrrrl",
-        r"First solve run over %d environment instances (trial 0)." % report["instances"],
+        f"First solve run over {report['instances']} environment instances (trial 0).",
         header,
         instances,
     )
