@@ -29,6 +29,7 @@ include: "workflow/rules/check.smk"
 include: "workflow/rules/frame.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/robustness.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:

@@ -239,7 +239,7 @@ def load_runs(root: str | os.PathLike = "results", cells: Iterable[str] | None =
         rows,
         columns=["cell_id", "env", "agent", "replay", "trial", "run", "solved", "steps", "memory", "cumulative_solves"],
     )
-    df["memory"] = pd.array([pd.NA if v is None else int(v) for v in df["memory"]], dtype="Int64")
+    df["memory"] = pd.array([pd.NA if v is None or pd.isna(v) else int(v) for v in df["memory"]], dtype="Int64")
     return df
 
 

@@ -1,0 +1,3 @@
+from gdir.figures.render import main
+
+raise SystemExit(main())
