@@ -5,6 +5,8 @@
 #   snakemake paper_tables/table_16.md         # one table, computing only the cells it needs
 #   snakemake -j2 all --forceall               # recompute everything
 #   snakemake -j2 all --config compute_ppo=true  # also compute PPO sets not yet in results/
+#   snakemake -j2 figures                      # every figure under paper_figures/ (from cache)
+#   snakemake --report paper_report.html       # the browsable report: every figure and table
 
 from snakemake.utils import min_version, validate
 
@@ -29,10 +31,16 @@ include: "workflow/rules/check.smk"
 include: "workflow/rules/frame.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/robustness.smk"
+include: "workflow/rules/figures_common.smk"
 include: "workflow/rules/figures.smk"
+
+
+report: "workflow/report/workflow.rst"
 
 
 rule all:
     default_target: True
     input:
         all_targets(),
+        figure_files(),
+        table_html_files(),

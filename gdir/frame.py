@@ -20,16 +20,8 @@ from pathlib import Path
 import pandas as pd
 
 from gdir import experiments as ex
-from gdir.envs import parse_env_id
+from gdir.envs import parse_env_id, split_instance
 from gdir.results import load_result
-
-try:  # provided by the lead (robustness issue); the fallback keeps plain ids working until then
-    from gdir.envs import split_instance
-except ImportError:  # pragma: no cover - removed once gdir.envs.split_instance lands
-
-    def split_instance(env_id: str) -> tuple[str, int]:
-        return env_id, 1
-
 
 #: Columns of the frame, in order, with their dtypes (FRAME.md).
 COLUMNS: dict[str, str] = {

@@ -306,7 +306,8 @@ def replay_paired(frame: pd.DataFrame, env: str = ABLATION_ENV) -> Figure:
     so they are identical by construction (the caption says so).
     """
     f = frame[(frame["env"] == env) & (frame["trial"] == 0) & frame["agent"].isin(ex.GO_EXPLORE_AGENTS)]
-    agents = [a for a in agent_order(f["agent"].unique()) if a in ex.GO_EXPLORE_AGENTS]
+    present = set(f["agent"].astype(str))
+    agents = [a for a in agent_order(present) if a in present]
     fig, axes = _grid(len(_REPLAY_PANELS), 4, size=(3.2, 3.4))
     for ax, (col, ylabel, scale) in zip(axes, _REPLAY_PANELS, strict=True):
         for agent in agents:
@@ -445,7 +446,8 @@ def robustness(frame: pd.DataFrame, published: dict) -> Figure:
     rng = np.random.default_rng(0)
     for ax, env in zip(axes, envs, strict=False):
         sub = g[g["env_base"] == env]
-        agents = agent_order(sub["agent"].astype(str).unique())
+        present = set(sub["agent"].astype(str))
+        agents = [a for a in agent_order(present) if a in present]
         for i, agent in enumerate(agents):
             for dx, var, color in ((-0.2, "seed", "tab:blue"), (0.2, "instance", "tab:orange")):
                 y = sub[(sub["agent"] == agent) & (sub["variation"] == var)]["first_solve_run_budget"].to_numpy(float)
@@ -514,8 +516,8 @@ def beyond_sizes(frame: pd.DataFrame, shortest: dict[str, int] | None = None) ->
                     label=agent_label(agent),
                     gid=f"{kind}:{agent}",
                 )
-            if col == "steps_min" and shortest:
-                sizes = [n for n in SIZES if f"{kind}-maze-{n}" in shortest]
+            sizes = [n for n in SIZES if f"{kind}-maze-{n}" in (shortest or {})]
+            if col == "steps_min" and sizes:
                 ax.plot(
                     sizes,
                     [shortest[f"{kind}-maze-{n}"] for n in sizes],

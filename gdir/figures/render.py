@@ -125,10 +125,18 @@ def main(argv=None) -> int:
     p = sub.add_parser("paths", help="compute the best paths of a maze (the maze figures' cache)")
     p.add_argument("env")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("table-html", help="a rendered Markdown table as an HTML page (for the report)")
+    p.add_argument("md")
+    p.add_argument("--out", required=True)
     sub.add_parser("list", help="print the figure names")
     args = parser.parse_args(argv)
     if args.command == "list":
         print("\n".join(figure_names()))
+        return 0
+    if args.command == "table-html":
+        from gdir.figures.report import write_table_html
+
+        write_table_html(args.md, args.out)
         return 0
     if args.command == "paths":
         from gdir.figures.paths import write_paths
