@@ -126,7 +126,10 @@ def test_maze_figure_has_one_segment_per_step(env):
 
 def test_maze_figure_of_an_agent_that_never_solves():
     maze = build_env("walled-maze-10")
-    doc = {"bfs": {"steps": 2, "nodes": [0, 1, 2]}, "agents": {"explore-count": {"steps": None, "nodes": [], "runs": [[False, 100]] * 3, "best_run": None}}}
+    doc = {
+        "bfs": {"steps": 2, "nodes": [0, 1, 2]},
+        "agents": {"explore-count": {"steps": None, "nodes": [], "runs": [[False, 100]] * 3, "best_run": None}},
+    }
     fig = plots.maze_paths(maze, doc)
     (line,) = _by_gid(fig.axes[1], "path:explore-count")
     assert len(line.get_xydata()) == 0
@@ -247,11 +250,20 @@ def test_ppo_figure_sets_and_the_gates_p(frame, published):
 
 def _doc(cell_id: str, first: int | None, runs: int = 100) -> dict:
     env, agent, replay, trial = cell_id.split("/")
-    detail = [{"solved": first is not None and i + 1 >= first, "steps": 5, "memory": 3, "draws": 1} for i in range(runs)]
+    detail = [
+        {"solved": first is not None and i + 1 >= first, "steps": 5, "memory": 3, "draws": 1} for i in range(runs)
+    ]
     solved = sum(r["solved"] for r in detail)
     return {
         "schema": 1,
-        "cell": {"id": cell_id, "env": env, "agent": agent, "replay": replay == "replay", "trial": int(trial[6:]), "runs": runs},
+        "cell": {
+            "id": cell_id,
+            "env": env,
+            "agent": agent,
+            "replay": replay == "replay",
+            "trial": int(trial[6:]),
+            "runs": runs,
+        },
         "fidelity": "paper",
         "summary": {
             "solve_count": solved,
@@ -274,7 +286,9 @@ def _synthetic_frame(docs):
 def test_robustness_figure_on_a_synthetic_frame(published):
     docs = [_doc("unwalled-maze-100/explore-count/replay/trial-0", 1)]
     docs += [_doc(f"unwalled-maze-100/explore-count/replay/trial-{k}", k) for k in range(1, 6)]  # 5 seeds
-    docs += [_doc(f"unwalled-maze-100-l{s}/explore-count/replay/trial-0", None) for s in (2, 3, 4)]  # 3 instances, unsolved
+    docs += [
+        _doc(f"unwalled-maze-100-l{s}/explore-count/replay/trial-0", None) for s in (2, 3, 4)
+    ]  # 3 instances, unsolved
     docs += [_doc("cartpole-50/q-test/no-replay/trial-0", 40), _doc("cartpole-50/q-test/no-replay/trial-1", 60)]
     docs += [_doc("hanoi-3/go-explore/replay/trial-0", 2)]  # nothing varied: no panel
     docs += [_doc("walled-maze-100/explore-count-random-5/replay/trial-3", 2)]  # the ablation: not robustness

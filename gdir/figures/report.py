@@ -34,8 +34,10 @@ def _cells(line: str) -> list[str]:
 
 def markdown_table_html(md: str, title: str) -> str:
     """The HTML page of a rendered table (the subset of Markdown that gdir.tables writes)."""
-    out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
-           f"<style>{_STYLE}</style></head><body>"]
+    out = [
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
+        f"<style>{_STYLE}</style></head><body>",
+    ]
     lines = md.splitlines()
     i = 0
     while i < len(lines):
@@ -53,12 +55,21 @@ def markdown_table_html(md: str, title: str) -> str:
                 block.append(lines[i])
                 i += 1
             align = [c.strip().endswith(":") for c in _cells(block[1])] if len(block) > 1 else []
-            out.append("<table><thead><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in _cells(block[0])) + "</tr></thead><tbody>")
+            out.append(
+                "<table><thead><tr>"
+                + "".join(f"<th>{_inline(c)}</th>" for c in _cells(block[0]))
+                + "</tr></thead><tbody>"
+            )
             for row in block[2:]:
                 cells = _cells(row)
-                out.append("<tr>" + "".join(
-                    f"<td{' class=r' if k < len(align) and align[k] else ''}>{_inline(c)}</td>" for k, c in enumerate(cells)
-                ) + "</tr>")
+                out.append(
+                    "<tr>"
+                    + "".join(
+                        f"<td{' class=r' if k < len(align) and align[k] else ''}>{_inline(c)}</td>"
+                        for k, c in enumerate(cells)
+                    )
+                    + "</tr>"
+                )
             out.append("</tbody></table>")
             continue
         if line.strip():
