@@ -6,7 +6,7 @@
 #   snakemake -j2 all --forceall               # recompute everything
 #   snakemake -j2 all --config compute_ppo=true  # also compute PPO sets not yet in results/
 #   snakemake -j2 figures                      # every figure under paper_figures/ (from cache)
-#   snakemake --report paper_report.html       # the browsable report: every figure and table
+#   snakemake --report paper_report.html figures  # the browsable report: every figure and table
 
 from snakemake.utils import min_version, validate
 
@@ -42,5 +42,3 @@ rule all:
     default_target: True
     input:
         all_targets(),
-        figure_files(),
-        table_html_files(),

@@ -290,6 +290,7 @@ def test_robustness_figure_on_a_synthetic_frame(published):
         _doc(f"unwalled-maze-100-l{s}/explore-count/replay/trial-0", None) for s in (2, 3, 4)
     ]  # 3 instances, unsolved
     docs += [_doc("cartpole-50/q-test/no-replay/trial-0", 40), _doc("cartpole-50/q-test/no-replay/trial-1", 60)]
+    docs += [_doc("cartpole-50/explore-count/replay/trial-0", 3)]  # seed-invariant: its trial 0 only
     docs += [_doc("hanoi-3/go-explore/replay/trial-0", 2)]  # nothing varied: no panel
     docs += [_doc("walled-maze-100/explore-count-random-5/replay/trial-3", 2)]  # the ablation: not robustness
     frame = _synthetic_frame(docs)
@@ -305,7 +306,9 @@ def test_robustness_figure_on_a_synthetic_frame(published):
     assert star.get_offsets()[0, 1] == float(published[(10, "Explore-Count", "First Solve Run")])
     (cseeds,) = _by_gid(cart, "seed:q-test")
     assert sorted(cseeds.get_offsets()[:, 1]) == [40, 60]
-    assert [t.get_text() for t in cart.get_xticklabels()] == ["Q-Learning (Test)"]
+    assert [t.get_text() for t in cart.get_xticklabels()] == ["Q-Learning (Test)", "Explore-Count"]
+    (single,) = _by_gid(cart, "seed:explore-count")
+    assert single.get_offsets()[:, 1].tolist() == [3]
     assert maze.get_ylabel() == "first solve run"
 
 

@@ -51,7 +51,7 @@ def report(tmp_path_factory) -> Path:
     assert exe
     out = tmp_path_factory.mktemp("report") / "paper_report.html"
     done = subprocess.run(
-        [SNAKEMAKE, "--report", str(out)], cwd=REPO, env=checkout_env(), capture_output=True, text=True, timeout=600
+        [SNAKEMAKE, "--report", str(out), "figures"], cwd=REPO, env=checkout_env(), capture_output=True, text=True, timeout=600
     )
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert out.stat().st_size > 100_000  # figures are embedded

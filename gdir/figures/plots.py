@@ -131,7 +131,7 @@ def maze_paths(env, paths: dict) -> Figure:
         else:
             label = f"{agent_label(agent)}: never solved in {len(entry['runs'])} runs"
         panels.append((agent, label, entry["nodes"], PATH_COLORS.get(agent, AGENT_COLORS.get(agent, "k"))))
-    fig = Figure(figsize=(3.6 * len(panels), 4.4), layout="constrained")
+    fig = Figure(figsize=(3.6 * len(panels), 5.0), layout="constrained")
     axes = fig.subplots(1, len(panels), squeeze=False)[0]
     lw = 2.4 if n <= 20 else 0.9
     sr, sc = env.position(env.start)
@@ -204,7 +204,8 @@ def _run_panels(runs: pd.DataFrame, envs, value: str, ylabel: str, title: str, l
         ax.set_title(env_label(env), fontsize="medium")
         ax.set_xlabel("run")
         ax.set_ylabel(ylabel)
-        if log:
+        steps = sub.loc[sub["solved"], value] if value == "steps" else sub[value]
+        if log and len(steps) and steps.max() >= 10 * max(steps.min(), 1):  # log only over a decade or more
             _plain_log(ax)
     fig.suptitle(title)
     _legend_below(fig, _agent_handles([a for a in agent_order(seen) if a in seen]))
@@ -218,7 +219,7 @@ def steps_per_run(runs: pd.DataFrame, envs, title: str) -> Figure:
     run of its cell; unsolved runs are gaps (NaN), so the line is the curve behind a table's
     Avg, Min and Max.
     """
-    return _run_panels(runs, envs, "steps", "steps to solve (log)", title, log=True)
+    return _run_panels(runs, envs, "steps", "steps to solve", title, log=True)
 
 
 def cumulative_solves(runs: pd.DataFrame, envs, title: str) -> Figure:
@@ -406,13 +407,14 @@ def ppo_sets(frame: pd.DataFrame, published: dict) -> Figure:
 
 def robustness_groups(frame: pd.DataFrame) -> pd.DataFrame:
     """Rows of the robustness study and their variation: ``seed`` (instance 1, any trial) or
-    ``instance`` (trial 0, any instance); random-range and PPO cells left out."""
+    ``instance`` (trial 0, any instance), for every environment with varied cells (trial > 0 or
+    instance > 1); random-range and PPO cells left out."""
     f = frame[frame["random_range"].isna() & ~frame["agent"].isin(ex.PPO_AGENTS)]
     # the replay of the paper's tables: Go-Explore variants with replay, tabular agents without
     f = f[f["replay"] == f["agent"].isin(ex.GO_EXPLORE_AGENTS)]
-    keys = ["env_base", "agent"]
-    varied = f[(f["trial"] > 0) | (f["instance"] > 1)][keys].drop_duplicates()
-    f = f.merge(varied, on=keys)
+    # every agent of an environment that has varied cells (a seed-invariant cell shows its trial 0)
+    varied = f[(f["trial"] > 0) | (f["instance"] > 1)][["env_base"]].drop_duplicates()
+    f = f.merge(varied, on="env_base")
     seeds = f[f["instance"] == 1].assign(variation="seed")
     inst = f[f["trial"] == 0].assign(variation="instance")
     return pd.concat([seeds, inst], ignore_index=True)
@@ -460,6 +462,7 @@ def robustness(frame: pd.DataFrame, published: dict) -> Figure:
                 ax.scatter([i], [pub], marker="*", s=90, color="k", zorder=3, gid=f"paper:{agent}")
         ax.set_xticks(range(len(agents)), [agent_label(a) for a in agents], rotation=40, ha="right", fontsize="x-small")
         _plain_log(ax)
+        ax.set_ylim(0.8, 130)
         ax.set_ylabel("first solve run")
         ax.set_title(env_label(env), fontsize="medium")
     handles = [

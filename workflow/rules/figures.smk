@@ -1,5 +1,5 @@
 # Figures (issue 10): paper_figures/<name>.{png,pdf}, rendered from the cached results by
-# gdir.figures, each marked for `snakemake --report paper_report.html`; the trajectories and the
+# gdir.figures, each marked for `snakemake --report paper_report.html figures`; the trajectories and the
 # beyond-the-paper cells they need are cached targets of their own.  Helpers: figures_common.smk.
 
 rule figures:
