@@ -1652,32 +1652,19 @@ def poi(x: np.ndarray, y: np.ndarray) -> float:
 
 
 def probability_of_improvement_ci(x: np.ndarray, y: np.ndarray, reps: int = REPS, seed: int = SEED):
-    """Point estimate and stratified-bootstrap 95 % interval (rliable ``get_interval_estimates``,
-    percentile) of the probability that X improves on Y; higher scores are better.
+    """Point estimate and stratified-bootstrap 95 % interval (percentile) of the probability that
+    X improves on Y; higher scores are better.
 
-    X and Y are resampled independently within each task (rliable's
-    ``StratifiedIndependentBootstrap``), so they may have different numbers of runs.  That class
-    draws from numpy's global generator (it ignores ``random_state``), so the global state is
-    seeded here and restored afterwards: the interval is reproducible.
+    X and Y are resampled independently within each task, as rliable's
+    ``StratifiedIndependentBootstrap`` does (from numpy's global generator, which rliable seeds
+    nowhere: here it is seeded with ``seed``), so they may have different numbers of runs.  The
+    computation is :func:`gdir.robustness.probability_of_improvement`, which equals rliable's
+    ``get_interval_estimates`` resample for resample, vectorised.
     """
-    import warnings
+    from gdir.robustness import probability_of_improvement
 
-    from rliable import library as rly
-
-    state = np.random.get_state()
-    np.random.seed(seed)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", FutureWarning)  # arch: random_state is deprecated
-            point, interval = rly.get_interval_estimates(
-                {"xy": [x, y]},
-                lambda a, b: np.array([poi(a, b)]),
-                reps=reps,
-                random_state=np.random.RandomState(seed),
-            )
-    finally:
-        np.random.set_state(state)
-    return float(point["xy"][0]), float(interval["xy"][0][0]), float(interval["xy"][1][0])
+    e = probability_of_improvement(x, y, name="claims", reps=reps, seed=seed)
+    return e.value, e.lo, e.hi
 
 
 def _scores(frame, comp: Comparison, axis: str):

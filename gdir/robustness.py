@@ -116,11 +116,14 @@ def interval(scores: np.ndarray, metric: str, name: str, reps: int = REPS) -> Es
     return Estimate(point, lo, hi, scores.shape[0])
 
 
-def probability_of_improvement(x: np.ndarray, y: np.ndarray, name: str, reps: int = REPS) -> Estimate:
+def probability_of_improvement(
+    x: np.ndarray, y: np.ndarray, name: str, reps: int = REPS, seed: int | None = None
+) -> Estimate:
     """P(X > Y) (higher scores better) over runs, averaged over tasks, with its 95 % interval.
 
     ``x``, ``y``: (runs, tasks).  Equal to rliable's ``probability_of_improvement`` through
-    ``get_interval_estimates({name: (x, y)}, ...)`` after ``np.random.seed(crc32(name))``.
+    ``get_interval_estimates({name: (x, y)}, ...)`` after ``np.random.seed(seed)``, the seed
+    being ``crc32(name)`` unless given.
     """
     x = np.asarray(x, dtype=np.float64)
     y = np.asarray(y, dtype=np.float64)
@@ -129,7 +132,7 @@ def probability_of_improvement(x: np.ndarray, y: np.ndarray, name: str, reps: in
     point = float(_poi_batch(x[None], y[None])[0])
     state = np.random.get_state()
     try:
-        np.random.seed(_seed(name))
+        np.random.seed(_seed(name) if seed is None else seed)
         if x.shape == y.shape:
             both = _resample_indices(x.shape[0], x.shape, reps, arrays=2)
             ix, iy = both[:, 0], both[:, 1]
