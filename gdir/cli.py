@@ -42,7 +42,7 @@ def cmd_run(args) -> int:
     from pathlib import Path
 
     from gdir.compute import timed_compute_cell
-    from gdir.results import SUMMARY_KEYS, result_path, write_json_atomic
+    from gdir.results import SUMMARY_KEYS, remove_stale_temporaries, result_path, write_json_atomic
 
     out = args.out or str(result_path("results", cell.id))
     if out != "-":  # fail before hours of work, not after
@@ -53,6 +53,7 @@ def cmd_run(args) -> int:
             return _fail(f"--out {out!r}: cannot create directory {str(parent)!r} ({exc.strerror or exc})")
         if not os.access(parent, os.W_OK) or Path(out).is_dir():
             return _fail(f"--out {out!r}: not a writable file path")
+        remove_stale_temporaries(out)  # left by a run of this cell that was killed mid-write
     doc = timed_compute_cell(cell, fidelity)
     if out != "-":
         try:

@@ -57,6 +57,24 @@ def write_json_atomic(path: str | os.PathLike, data: dict) -> None:
         raise
 
 
+def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
+    """Remove the temporary files :func:`write_json_atomic` left for ``path`` when a process was
+    killed while writing it (``.NAME.*.tmp`` beside it); returns what it removed.
+
+    Called before a cell is computed again (``gdir run``): only a killed run leaves them, and
+    the rerun of its cell is the one writer of that path.
+    """
+    path = Path(path)
+    removed = []
+    for tmp in path.parent.glob(f".{path.name}.*.tmp"):
+        try:
+            tmp.unlink()
+            removed.append(tmp)
+        except FileNotFoundError:
+            pass
+    return removed
+
+
 def _is_int(v) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 

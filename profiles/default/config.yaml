@@ -12,3 +12,6 @@ rerun-incomplete: true
 # metadata triggers (params, input, code, software-env) depend on what .snakemake/ happens
 # to hold, so a fresh clone and a long-used checkout would plan differently.
 rerun-triggers: mtime
+# Independent jobs, longest first (rule cell's priority): the greedy scheduler is enough and
+# costs less per job than the ILP one.
+scheduler: greedy

@@ -1,0 +1,151 @@
+"""Interrupted Snakemake runs: after SIGKILL, `snakemake --unlock` and a rerun give the results of an
+uninterrupted run (provenance aside) and leave no partial or temporary file; SIGINT stops cleanly
+and the rerun completes.  Each test runs a slice of the grid in a scratch copy of the workflow.
+
+The fast suite runs a slice of a dozen fast cells; `-m slow` adds a few dozen cells, a kill at
+several points of the run and the run without the cell server (one `gdir run` process per cell).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import require, require_file
+
+from gdir import experiments as ex
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+COMPARED = ("schema", "cell", "fidelity", "summary", "runs_detail")
+
+#: Fast cells (well under a second each): Nim 11 and Hanoi 3.
+SMALL = [c.id for c in ex.discrete_cells() if c.env in ("nim-11", "hanoi-3")][:12]
+#: A few dozen: also the 10x10 mazes.
+LARGE = [c.id for c in ex.discrete_cells() if c.env in ("nim-11", "hanoi-3", "unwalled-maze-10", "walled-maze-10")]
+
+
+@pytest.fixture(autouse=True)
+def _snakemake():
+    require_file(SNAKEMAKE, "the snakemake executable")
+
+
+def _scratch(tmp_path: Path, cells: list[str]) -> Path:
+    require(all((ROOT / "results" / f"{c}.json").exists() for c in cells), "committed results of the slice")
+    for name in ("workflow", "profiles", "gdir"):
+        shutil.copytree(ROOT / name, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy2(ROOT / "Snakefile", tmp_path / "Snakefile")
+    return tmp_path
+
+
+def _env(cwd: Path) -> dict[str, str]:
+    return {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
+
+
+def _targets(cells: list[str]) -> list[str]:
+    return [f"results/{c}.json" for c in cells]
+
+
+def _start(cwd: Path, cells: list[str], *extra: str) -> subprocess.Popen:
+    # Its own session, as a terminal's foreground job: a signal to the group reaches Snakemake and its jobs.
+    log = open(cwd / "snakemake-run.log", "ab")  # noqa: SIM115 (closed by the caller through the process)
+    return subprocess.Popen(
+        [SNAKEMAKE, *_targets(cells), "--cores", "2", *extra],
+        cwd=cwd,
+        env=_env(cwd),
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+
+
+def _done(cwd: Path, cells: list[str]) -> list[str]:
+    return [c for c in cells if (cwd / "results" / f"{c}.json").exists()]
+
+
+def _interrupt_after(proc: subprocess.Popen, cwd: Path, cells: list[str], n: int, sig: int) -> None:
+    deadline = time.monotonic() + 300
+    while len(_done(cwd, cells)) < n and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be interrupted: " + _log(cwd)
+    os.killpg(proc.pid, sig)
+    proc.wait(timeout=120)
+
+
+def _log(cwd: Path) -> str:
+    path = cwd / "snakemake-run.log"
+    return path.read_text(errors="replace")[-3000:] if path.exists() else ""
+
+
+def _snakemake(cwd: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([SNAKEMAKE, *args], cwd=cwd, env=_env(cwd), capture_output=True, text=True, timeout=600)
+
+
+def _rerun(cwd: Path, cells: list[str], *extra: str) -> None:
+    out = _snakemake(cwd, *_targets(cells), "--cores", "2", *extra)
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def _assert_complete_and_identical(cwd: Path, cells: list[str]) -> None:
+    for c in cells:
+        fresh = json.loads((cwd / "results" / f"{c}.json").read_text())
+        cached = json.loads((ROOT / "results" / f"{c}.json").read_text())
+        assert {k: fresh[k] for k in COMPARED} == {k: cached[k] for k in COMPARED}, c
+    leftovers = [p for p in (cwd / "results").rglob("*") if p.is_file() and p.suffix != ".json"]
+    assert leftovers == [], leftovers
+    assert not (cwd / ".snakemake" / "incomplete").exists() or not any((cwd / ".snakemake" / "incomplete").iterdir())
+
+
+def _kill_unlock_rerun(cwd: Path, cells: list[str], after: int, *extra: str) -> None:
+    proc = _start(cwd, cells, *extra)
+    _interrupt_after(proc, cwd, cells, after, signal.SIGKILL)
+    assert len(_done(cwd, cells)) < len(cells), "the kill came after the last cell"
+    locked = _snakemake(cwd, *_targets(cells), "--cores", "2", *extra)
+    assert locked.returncode != 0 and "cannot be locked" in locked.stdout + locked.stderr  # what the user meets
+    unlock = _snakemake(cwd, "--unlock")
+    assert unlock.returncode == 0, unlock.stdout + unlock.stderr
+    _rerun(cwd, cells, *extra)
+    _assert_complete_and_identical(cwd, cells)
+
+
+def test_sigkill_then_unlock_and_rerun_gives_the_uninterrupted_results(tmp_path):
+    cwd = _scratch(tmp_path, SMALL)
+    # A temporary file of an earlier killed write, for a cell not yet computed: the rerun removes it.
+    stale = cwd / "results" / f"{SMALL[-1]}.json"
+    stale.parent.mkdir(parents=True)
+    (stale.parent / f".{stale.name}.abc123.tmp").write_text('{"schema": 1, "cell": ')
+    _kill_unlock_rerun(cwd, SMALL, 2)
+
+
+def test_sigint_stops_cleanly_and_the_rerun_completes(tmp_path):
+    cwd = _scratch(tmp_path, SMALL)
+    proc = _start(cwd, SMALL)
+    _interrupt_after(proc, cwd, SMALL, 2, signal.SIGINT)
+    assert proc.returncode != 0
+    done = _done(cwd, SMALL)
+    assert len(done) < len(SMALL)
+    for c in done:  # what is there is complete
+        json.loads((cwd / "results" / f"{c}.json").read_text())
+    assert not list((cwd / "results").rglob(".*.tmp"))
+    _rerun(cwd, SMALL)  # no unlock needed: Snakemake released its lock
+    _assert_complete_and_identical(cwd, SMALL)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fraction", [0.1, 0.5, 0.9])
+def test_sigkill_at_several_points_of_a_larger_slice(tmp_path, fraction):
+    cwd = _scratch(tmp_path, LARGE)
+    _kill_unlock_rerun(cwd, LARGE, max(1, int(fraction * len(LARGE))))
+
+
+@pytest.mark.slow
+def test_sigkill_without_the_cell_server(tmp_path):
+    cwd = _scratch(tmp_path, LARGE)
+    _kill_unlock_rerun(cwd, LARGE, len(LARGE) // 3, "--config", "cell_server=false")
