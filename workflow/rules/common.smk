@@ -45,12 +45,24 @@ def cell_code_hash(wildcards):
     return code_hash_of(ex.parse_cell(wildcards.cell))
 
 
+_PROVENANCE = {}
+
+
+def recorded_provenance(path):
+    """The provenance block of an existing result file ({} if unreadable or absent), read once."""
+    key = str(path)
+    if key not in _PROVENANCE:
+        try:
+            prov = json.loads(Path(path).read_bytes())["provenance"]
+            _PROVENANCE[key] = prov if isinstance(prov, dict) else {}
+        except (OSError, ValueError, KeyError, TypeError):
+            _PROVENANCE[key] = {}
+    return _PROVENANCE[key]
+
+
 def recorded_code_hash(path):
     """provenance.code_hash of an existing result file (None if unreadable or absent)."""
-    try:
-        return json.loads(Path(path).read_bytes())["provenance"]["code_hash"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
+    return recorded_provenance(path).get("code_hash")
 
 
 #: Stamps of code hashes whose cached results are stale (see cell_code_inputs; gitignored).
@@ -108,10 +120,8 @@ HEAVY_CELLS = ("q-test", "explore-count-random-50", "q-train", "td-test", "unwal
 
 def cell_priority(wildcards):
     """Longest first: the CPU seconds the cached result recorded, else a guess from the grid."""
-    path = Path(f"{RESULTS}/{wildcards.cell}.json")
-    try:
-        seconds = json.loads(path.read_bytes())["provenance"]["cpu_seconds"]
-    except (OSError, ValueError, KeyError, TypeError):
+    seconds = recorded_provenance(f"{RESULTS}/{wildcards.cell}.json").get("cpu_seconds")
+    if not isinstance(seconds, (int, float)):
         seconds = sum(h in wildcards.cell for h in HEAVY_CELLS) + ("-100/" in wildcards.cell)
     return min(int(seconds * 10), 100000)
 
