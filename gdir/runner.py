@@ -97,8 +97,9 @@ def _child(conn: socket.socket, request: dict, inherited: list[int]) -> None:
                 os.close(fd)
             except OSError:
                 pass
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        # A stop unwinds (SystemExit), so that an atomic write in progress removes its temporary.
+        signal.signal(signal.SIGTERM, _stop_child)
+        signal.signal(signal.SIGINT, _stop_child)
         os.chdir(request["cwd"])
         os.dup2(conn.fileno(), 1)
         os.dup2(conn.fileno(), 2)
@@ -115,6 +116,10 @@ def _child(conn: socket.socket, request: dict, inherited: list[int]) -> None:
             sys.stderr.flush()
         finally:
             os._exit(code)
+
+
+def _stop_child(signum, _frame) -> None:
+    raise SystemExit(128 + signum)
 
 
 def _terminate(*_) -> None:

@@ -13,11 +13,18 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+# A shell starts a background job (`cmd &` without job control) with SIGINT ignored, and an
+# ignored signal is inherited through exec: every process a test starts would then ignore the
+# SIGINT that the interrupt tests send.  Handling it here gives the children the default.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 #: The root of the checkout under test.
 REPO = Path(__file__).resolve().parents[1]
