@@ -10,7 +10,8 @@ mutant is one change to one node of the module -- a number +1, a string wrapped 
 comparison, arithmetic or boolean operator swapped, ``not`` or unary ``-`` dropped, ``True`` and
 ``False`` swapped, an element of a literal tuple/list/set/dict dropped or two neighbours swapped,
 a keyword argument dropped, a statement replaced by ``pass``, a returned value by ``None``,
-``break`` and ``continue`` swapped.  Docstrings are not mutated.
+``break`` and ``continue`` swapped.  Docstrings are not mutated.  Swaps of two elements of a
+set literal are listed as ``equivalent`` without running (a set has no order).
 
 The repository is copied to a scratch folder; for each mutant the module is rewritten there and
 the module's tests (``MODULES``) run with ``-x`` in a process forked from one that has already
@@ -43,13 +44,12 @@ MODULES: dict[str, list[str]] = {
     "gdir/summary.py": ["tests/test_summary.py", "tests/test_results.py", "tests/test_determinism.py"],
     "gdir/results.py": ["tests/test_results.py", "tests/test_determinism.py", "tests/test_tables.py"],
     "gdir/check.py": ["tests/test_gate.py", "tests/test_golden.py", "tests/test_check.py"],
-    "gdir/tables/__init__.py": [
-        "tests/test_gate.py",
-        "tests/test_tables.py",
-        "tests/test_tables_published.py",
-        "tests/test_golden.py",
-    ],
 }
+#: The table renderer, split into modules (``gdir/tables/``): each one's mutants must be killed
+#: by the table tests (escaping and bolding rules first, then the renders against literal text).
+_TABLE_TESTS = ["tests/test_gate.py", "tests/test_tables.py", "tests/test_tables_published.py", "tests/test_golden.py"]
+for _name in ("format", "render", "data", "agents", "trials", "ppo", "grid", "ablation", "replay", "spec", "__init__"):
+    MODULES[f"gdir/tables/{_name}.py"] = _TABLE_TESTS
 COPY = ("gdir", "tests", "paper_tables", "results", "workflow", "Snakefile", "pyproject.toml")
 PRELOAD = ("numpy", "scipy.stats", "jinja2", "gymnasium", "pytest", "csv", "decimal", "json")
 
@@ -153,7 +153,9 @@ def mutations(node: ast.AST, docstrings: set[int]) -> list[str]:
             getattr(node, "ctx", ast.Load()), ast.Load
         ):
             out += [f"drop{i}" for i in range(len(node.elts))]
-            out += [f"swap{i}" for i in range(len(node.elts) - 1)]
+            # swapping two elements of a set literal changes nothing: listed, never run
+            swap = "setswap" if isinstance(node, ast.Set) else "swap"
+            out += [f"{swap}{i}" for i in range(len(node.elts) - 1)]
     if isinstance(node, ast.Dict) and len(node.keys) >= 1 and None not in node.keys:
         out += [f"dropkey{i}" for i in range(len(node.keys))]
     if isinstance(node, ast.Call):
@@ -213,8 +215,8 @@ def apply(node: ast.AST, kind: str, parent: ast.AST) -> None:
         del node.keywords[int(kind[6:])]
     elif kind.startswith("drop"):
         del node.elts[int(kind[4:])]
-    elif kind.startswith("swap"):
-        i = int(kind[4:])
+    elif kind.startswith(("swap", "setswap")):
+        i = int(kind.removeprefix("set")[4:])
         node.elts[i], node.elts[i + 1] = node.elts[i + 1], node.elts[i]
     elif kind == "pass":
         replace(ast.Pass())
@@ -332,6 +334,10 @@ def mutate_module(module: str, scratch: Path, timeout: float, only: set[int] | N
         for ni, kind, m in found:
             if only is not None and m.index not in only:
                 continue
+            if kind.startswith("setswap"):
+                m.status = "equivalent"
+                out.append(m)
+                continue
             text = mutated_source(original, ni, kind)
             if text is None:
                 m.status = "invalid"
@@ -354,6 +360,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("modules", nargs="*", default=list(MODULES))
     ap.add_argument("--list", action="store_true", help="print the mutants and stop")
     ap.add_argument("--only", help="comma-separated mutant indices (one module)")
+    ap.add_argument(
+        "--every", type=int, default=1, help="deterministic sample: run only mutants whose index is OFFSET mod EVERY"
+    )
+    ap.add_argument("--offset", type=int, default=0, help="see --every")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant")
     ap.add_argument("--out", default=None, help="JSON report path")
     args = ap.parse_args(argv)
@@ -375,6 +385,9 @@ def main(argv: list[str] | None = None) -> int:
     for name in PRELOAD:
         __import__(name)
     only = {int(i) for i in args.only.split(",")} if args.only else None
+    if args.every > 1:
+        sample = {i for i in range(100_000) if i % args.every == args.offset % args.every}
+        only = sample if only is None else only & sample
     report = {}
     t0 = time.monotonic()
 
@@ -385,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
         for module in args.modules:
             m0 = time.monotonic()
             ms = mutate_module(module, scratch, args.timeout, only, log)
-            counts = {s: sum(m.status == s for m in ms) for s in ("killed", "timeout", "survived", "invalid")}
+            counts = {s: sum(m.status == s for m in ms) for s in ("killed", "timeout", "survived", "equivalent", "invalid")}
             secs = time.monotonic() - m0
             log(
                 f"{module}: {len(ms)} mutants: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + f" ({secs:.0f} s)"

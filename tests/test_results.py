@@ -272,3 +272,127 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
     assert len(lines) == 1, out
     assert lines[0].startswith(f"gdir: error: {rel}: field 'summary.steps_"), out
     assert not (tmp_path / "paper_tables" / "table_27.md").exists()
+
+
+# --- messages pinned to the character; the file as written ---------------------------------------
+
+#: (edit, the whole message after "<path>: "), written out by hand.  ``_short`` prints a string
+#: with ``repr`` and anything else as JSON, whole up to 40 characters, else 37 and "...".
+EXACT_MESSAGES = [
+    (_set("cell.trial", "0"), "field 'cell.trial': expected an integer >= 0, got str '0'"),
+    (_set("cell.env", ""), "field 'cell.env': expected a string, got str ''"),
+    (_set("cell.agent", ""), "field 'cell.agent': expected a string, got str ''"),
+    (_set("cell.agent", 3), "field 'cell.agent': expected a string, got int 3"),
+    (_set("cell.id", None), "field 'cell.id': expected a string, got null null"),
+    (_set("runs_detail", {}), "field 'runs_detail': expected a list, got dict {}"),
+    (_set("runs_detail.0.memory", [1]), "field 'runs_detail[0].memory': expected an integer >= 0 or null, got list [1]"),
+    (_set("schema", KeyError), "field 'schema': missing (schema None, expected 1)"),
+    (_set("schema", "1"), "field 'schema': schema '1', expected 1"),
+    (lambda doc: [doc], "field 'schema': the document is a JSON list, not an object"),
+    (_set("cell", KeyError), "field 'cell': missing"),
+    (_set("cell", "x"), "field 'cell': expected an object, got str 'x'"),
+    (_set("cell.replay", None), "field 'cell.replay': expected true or false, got null null"),
+    (_set("cell.runs", 0), "field 'cell.runs': expected an integer >= 1, got int 0"),
+    (_set("cell.runs", 99), "field 'cell.runs': 99 but runs_detail has 100 runs"),
+    (_set("cell.trial", 3), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
+     "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/replay/trial-3')"),
+    (_set("cell.replay", False), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
+     "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/no-replay/trial-0')"),
+    (_set("fidelity", ""), "field 'fidelity': expected a fidelity name, got str ''"),
+    (_set("summary.bonus", 1), "field 'summary.bonus': not a summary key"),
+    (_set("summary.steps_avg", KeyError), "field 'summary.steps_avg': missing"),
+    (_set("runs_detail.7", 3), "field 'runs_detail[7]': expected an object, got int"),
+    (_set("runs_detail.2.draws", -1), "field 'runs_detail[2].draws': expected an integer >= 0, got int -1"),
+    (_set("runs_detail.2.steps", True), "field 'runs_detail[2].steps': expected an integer >= 0, got bool true"),
+    (_set("provenance", 1), "field 'provenance': expected an object, got int 1"),
+    (_set("provenance.code_hash", "0123456789ABCDEF"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789ABCDEF'"),
+    (_set("provenance.code_hash", "0123456789abcde"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcde'"),
+    # repr of 38 x's is exactly 40 characters: printed whole
+    (_set("cell.trial", "x" * 38), "field 'cell.trial': expected an integer >= 0, got str '" + "x" * 38 + "'"),
+    # 41 characters: the first 37 and "..."
+    (_set("cell.trial", "x" * 39), "field 'cell.trial': expected an integer >= 0, got str '" + "x" * 36 + "..."),
+]
+
+
+@pytest.mark.parametrize(("edit", "message"), EXACT_MESSAGES, ids=[m[:40] for _, m in EXACT_MESSAGES])
+def test_fault_message_to_the_character(tmp_path, edit, message):
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(edit(committed())))
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    assert str(info.value) == f"{path}: {message}"
+
+
+def test_write_json_atomic_writes_indent_1_and_a_final_newline(tmp_path):
+    from gdir.results import write_json_atomic
+
+    path = tmp_path / "a.json"
+    write_json_atomic(path, {"b": [1, 2], "a": {"c": None}})
+    assert path.read_text() == '{\n "b": [\n  1,\n  2\n ],\n "a": {\n  "c": null\n }\n}\n'
+
+
+def test_write_json_atomic_temp_file_is_hidden_and_ends_in_tmp(tmp_path, monkeypatch):
+    """``.gitignore`` ignores ``results*/**/.*.tmp``: the temporary file must match it."""
+    import gdir.results as results
+
+    seen = []
+    real = os.replace
+
+    def spy(src, dst):
+        seen.append((Path(src), Path(dst)))
+        return real(src, dst)
+
+    monkeypatch.setattr(results.os, "replace", spy)
+    results.write_json_atomic(tmp_path / "trial-3.json", {"x": 1})
+    ((src, dst),) = seen
+    assert dst == tmp_path / "trial-3.json" and src.parent == tmp_path
+    assert src.name.startswith(".trial-3.json.") and src.name.endswith(".tmp")
+
+
+def test_unreadable_and_budget_messages_to_the_character(tmp_path):
+    missing = tmp_path / "absent.json"
+    with pytest.raises(ResultError) as info:
+        load_result(missing)
+    assert str(info.value) == f"{missing}: cannot read (No such file or directory)"
+    cell = ex.parse_cell("cartpole-50/ppo-discrete/no-replay/trial-4")
+    records = [{"solved": False, "steps": 50, "memory": None}] * 3
+    doc = result_doc(cell, records, runs=100)
+    doc["summary"]["runs_budget"] = 2
+    doc["provenance"] = {"code_hash": "0123456789abcdef"}
+    path = tmp_path / "set.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError) as info:
+        load_result(path, cell.id)
+    assert str(info.value) == f"{path}: field 'summary.runs_budget': 2, but 3 runs of a cell of 100"
+
+
+@pytest.mark.parametrize(("field", "low"), [("steps", 0), ("memory", 0), ("draws", 0)])
+def test_record_field_boundaries(tmp_path, field, low):
+    """Run 0 of the committed cell set to ``low`` (summary recomputed) loads; ``low - 1`` does not."""
+    doc = committed()
+    run = 0
+    doc["runs_detail"][run][field] = low
+    doc["summary"] = summarise(doc["runs_detail"])
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(doc))
+    assert load_result(path, CID)["runs_detail"][run][field] == low
+    doc["runs_detail"][run][field] = low - 1
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError, match=rf"field 'runs_detail\[{run}\]\.{field}': expected an integer >= 0"):
+        load_result(path, CID)
+
+
+def test_smallest_budget_and_cell(tmp_path):
+    """One run of a cell of one run loads; a budget or a cell of 0 runs does not."""
+    cell = ex.parse_cell("cartpole-50/ppo-discrete/no-replay/trial-4")
+    doc = result_doc(cell, [{"solved": True, "steps": 50, "memory": None}], runs=1)
+    doc["summary"]["runs_budget"] = 1
+    doc["provenance"] = {"code_hash": "0123456789abcdef"}
+    path = tmp_path / "set.json"
+    path.write_text(json.dumps(doc))
+    assert load_result(path, cell.id)["summary"]["runs_budget"] == 1
+    doc["summary"]["runs_budget"] = 0
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError) as info:
+        load_result(path, cell.id)
+    assert str(info.value) == f"{path}: field 'summary.runs_budget': expected an integer >= 1, got int 0"
