@@ -601,3 +601,40 @@ def test_write_text_atomic_reraises_the_original_error(tmp_path, monkeypatch):
     with pytest.raises(PermissionError, match="no rename here"):
         render_mod.write_text_atomic(tmp_path / "t.md", "x")
     assert os.listdir(tmp_path) == []
+
+
+def test_a_ledger_entry_only_explains_cells_that_differ():
+    """Table 27 from the committed results with the whole Random row in the ledger: the cells
+    that are exact carry no cause."""
+    from conftest import REPO
+
+    from gdir.check import classify, load_published
+
+    published = {k: v for k, v in load_published(REPO / "paper_tables" / "published").items() if k[0] == 27}
+    recs = classify(published, REPO / "results", {(27, "Random", "*"): {"cause": "why"}})
+    random = [r for r in recs if r["row"] == "Random"]
+    assert len(random) == 6 and any(r["class"] == "exact" for r in random)
+    assert all(("cause" in r) == (r["class"] == "known deviation") for r in recs)
+
+
+def test_ppo_tables_are_tested_each_on_its_own(tmp_path):
+    """Table 39 published without Table 36: its rows are still tested (the committed sets are
+    complete, every row has a test).  With no results at all every PPO cell is missing."""
+    from conftest import REPO
+
+    from gdir.check import classify, load_published
+
+    everything = load_published(REPO / "paper_tables" / "published")
+    t39 = {k: v for k, v in everything.items() if k[0] == 39}
+    recs = classify(t39, REPO / "results", {})
+    assert len(recs) == 44 and all("test" in r and r["class"] != "missing" for r in recs)
+    recs = classify({k: v for k, v in everything.items() if k[0] == 36}, tmp_path, {})
+    assert len(recs) == 66 and {(r["class"], r["regenerated"], "test" in r) for r in recs} == {("missing", "?", False)}
+
+
+def test_load_published_message():
+    from gdir.check import load_published
+
+    with pytest.raises(FileNotFoundError) as info:
+        load_published("/nonexistent/published")
+    assert str(info.value) == "no published tables under /nonexistent/published"

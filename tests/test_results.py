@@ -294,6 +294,8 @@ EXACT_MESSAGES = [
     (_set("cell.replay", None), "field 'cell.replay': expected true or false, got null null"),
     (_set("cell.runs", 0), "field 'cell.runs': expected an integer >= 1, got int 0"),
     (_set("cell.runs", 99), "field 'cell.runs': 99 but runs_detail has 100 runs"),
+    (lambda doc: committed(OTHER), "field 'cell.id': holds cell 'nim-11/explore-count/replay/trial-0', "
+     "expected 'nim-11/explore-count-gdir/replay/trial-0' (from its path)"),
     (_set("cell.trial", 3), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
      "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/replay/trial-3')"),
     (_set("cell.replay", False), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
@@ -306,6 +308,7 @@ EXACT_MESSAGES = [
     (_set("runs_detail.2.steps", True), "field 'runs_detail[2].steps': expected an integer >= 0, got bool true"),
     (_set("provenance", 1), "field 'provenance': expected an object, got int 1"),
     (_set("provenance.code_hash", "0123456789ABCDEF"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789ABCDEF'"),
+    (_set("provenance.code_hash", "0123456789abcdeX"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcdeX'"),
     (_set("provenance.code_hash", "0123456789abcde"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcde'"),
     # repr of 38 x's is exactly 40 characters: printed whole
     (_set("cell.trial", "x" * 38), "field 'cell.trial': expected an integer >= 0, got str '" + "x" * 38 + "'"),
@@ -396,3 +399,24 @@ def test_smallest_budget_and_cell(tmp_path):
     with pytest.raises(ResultError) as info:
         load_result(path, cell.id)
     assert str(info.value) == f"{path}: field 'summary.runs_budget': expected an integer >= 1, got int 0"
+
+
+def test_write_json_atomic_syncs_before_the_rename(tmp_path, monkeypatch):
+    """Data reach the disk before the rename makes them the result (a power cut never leaves
+    an empty file under the result's name)."""
+    import gdir.results as results
+
+    events = []
+    real_fsync, real_replace = os.fsync, os.replace
+    # at the fsync, the whole text has left Python's buffer: the file already has its final size
+    monkeypatch.setattr(results.os, "fsync", lambda fd: (events.append(os.fstat(fd).st_size), real_fsync(fd)))
+    monkeypatch.setattr(results.os, "replace", lambda s, d: (events.append("replace"), real_replace(s, d)))
+    results.write_json_atomic(tmp_path / "r.json", {"x": 1})
+    assert (tmp_path / "r.json").read_text() == '{\n "x": 1\n}\n'
+    assert events == [12, "replace"]  # len of the text above
+
+
+def test_load_result_takes_a_string_path(tmp_path):
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(committed()))
+    assert load_result(str(path), CID) == committed()
