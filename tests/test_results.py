@@ -420,3 +420,37 @@ def test_load_result_takes_a_string_path(tmp_path):
     path = tmp_path / "r.json"
     path.write_text(json.dumps(committed()))
     assert load_result(str(path), CID) == committed()
+
+
+def test_a_legacy_commit_does_not_excuse_a_bad_code_hash(tmp_path):
+    """Only a missing (or null) code hash is excused for the pre-code-hash commits."""
+    doc = committed()
+    doc["provenance"]["git_commit"] = sorted(PRE_CODE_HASH_COMMITS)[0]
+    doc["provenance"]["code_hash"] = "zz"
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    assert str(info.value) == f"{path}: field 'provenance.code_hash': expected 16 hex digits, got str 'zz'"
+    del doc["provenance"]["code_hash"]
+    path.write_text(json.dumps(doc))
+    assert load_result(path, CID)["provenance"]["git_commit"] in PRE_CODE_HASH_COMMITS
+
+
+def test_summary_and_json_messages_to_the_character(tmp_path):
+    """Table 27 (published): Nim 11 Explore-Count GDIR solves 100/100, first in run 1."""
+    doc = committed()
+    doc["summary"]["first_solve_run"] = 2
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    assert str(info.value) == f"{path}: field 'summary.first_solve_run': 2 but runs_detail gives 1"
+    path.write_text("")
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    assert str(info.value) == f"{path}: not a readable result JSON (Expecting value: line 1 column 1 (char 0))"
+    path.write_bytes(b'{"a": "\xe9"}')  # byte 7 is not UTF-8
+    with pytest.raises(ResultError) as info:
+        load_result(path, CID)
+    assert str(info.value) == f"{path}: not a readable result JSON (not UTF-8 at byte 7)"
