@@ -398,7 +398,9 @@ def main(argv: list[str] | None = None) -> int:
         for module in args.modules:
             m0 = time.monotonic()
             ms = mutate_module(module, scratch, args.timeout, only, log)
-            counts = {s: sum(m.status == s for m in ms) for s in ("killed", "timeout", "survived", "equivalent", "invalid")}
+            counts = {
+                s: sum(m.status == s for m in ms) for s in ("killed", "timeout", "survived", "equivalent", "invalid")
+            }
             secs = time.monotonic() - m0
             log(
                 f"{module}: {len(ms)} mutants: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + f" ({secs:.0f} s)"

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import os
 import string
-from pathlib import Path
 from math import erfc, sqrt
+from pathlib import Path
 
 import pytest
 
@@ -259,10 +259,25 @@ def _rec(table, row, column, pub, regen, cls, files=(), **extra) -> dict:
 
 
 REPORT_RECORDS = [
-    _rec(36, "50 (Discrete)", "3", "7", "9", "consistent",
-         test={"p": 0.51249, "mean_ours": 9.04, "mean_paper": 7.0, "mean_diff_ci95": [1.5, 2.5]}),
-    _rec(36, "50 (Discrete)", "4", "7", "12", "known deviation", cause="seeded",
-         test={"p": 0.01, "mean_ours": 12.0, "mean_paper": 7.0, "mean_diff_ci95": [3.0, 7.0]}),
+    _rec(
+        36,
+        "50 (Discrete)",
+        "3",
+        "7",
+        "9",
+        "consistent",
+        test={"p": 0.51249, "mean_ours": 9.04, "mean_paper": 7.0, "mean_diff_ci95": [1.5, 2.5]},
+    ),
+    _rec(
+        36,
+        "50 (Discrete)",
+        "4",
+        "7",
+        "12",
+        "known deviation",
+        cause="seeded",
+        test={"p": 0.01, "mean_ours": 12.0, "mean_paper": 7.0, "mean_diff_ci95": [3.0, 7.0]},
+    ),
     _rec(14, "A", "Min", "3", "3.0", "exact", files=["results/a/trial-0.json"]),
     _rec(14, "B", "Max", "5", "6", "known deviation", cause="ledger reason"),
     _rec(14, "C", "Avg", "5", "6", "mismatch", files=["results/c/trial-0.json"]),
@@ -340,7 +355,14 @@ def test_number_formats():
     from gdir.tables import DASH, MISSING, fmt_int, fmt_steps
 
     assert (DASH, MISSING) == ("-", "?")
-    assert [fmt_steps(x) for x in (None, 34, 34.25, 34.35, 0.04, 1450.15)] == ["-", "34.0", "34.2", "34.4", "0.0", "1450.2"]
+    assert [fmt_steps(x) for x in (None, 34, 34.25, 34.35, 0.04, 1450.15)] == [
+        "-",
+        "34.0",
+        "34.2",
+        "34.4",
+        "0.0",
+        "1450.2",
+    ]
     assert [fmt_int(x) for x in (None, 0, 7, 62.0, 3.9)] == ["-", "0", "7", "62", "3"]
 
 
@@ -564,7 +586,9 @@ def test_compact_files_only_folds_trial_files():
     assert compact_files(["d/trial-0.json", "d/trial-3xjson"]) == "d/trial-0.json, d/trial-3xjson"
     assert compact_files(["d/trial-0.json", "d/trial-x.json"]) == "d/trial-0.json, d/trial-x.json"
     assert compact_files(["d/trial-4.json", "d/trial-2.json", "d/trial-3.json"]) == "d/trial-{2..4}.json"
-    assert compact_files(["d/trial-1.json", "e/trial-1.json", "d/trial-2.json"]) == "d/trial-{1..2}.json, e/trial-1.json"
+    assert (
+        compact_files(["d/trial-1.json", "e/trial-1.json", "d/trial-2.json"]) == "d/trial-{1..2}.json, e/trial-1.json"
+    )
     assert compact_files(["d/trial-9.json", "d/trial-10.json", "d/trial-12.json"]) == "d/trial-{9,10,12}.json"
 
 

@@ -285,7 +285,10 @@ EXACT_MESSAGES = [
     (_set("cell.agent", 3), "field 'cell.agent': expected a string, got int 3"),
     (_set("cell.id", None), "field 'cell.id': expected a string, got null null"),
     (_set("runs_detail", {}), "field 'runs_detail': expected a list, got dict {}"),
-    (_set("runs_detail.0.memory", [1]), "field 'runs_detail[0].memory': expected an integer >= 0 or null, got list [1]"),
+    (
+        _set("runs_detail.0.memory", [1]),
+        "field 'runs_detail[0].memory': expected an integer >= 0 or null, got list [1]",
+    ),
     (_set("schema", KeyError), "field 'schema': missing (schema None, expected 1)"),
     (_set("schema", "1"), "field 'schema': schema '1', expected 1"),
     (lambda doc: [doc], "field 'schema': the document is a JSON list, not an object"),
@@ -294,12 +297,21 @@ EXACT_MESSAGES = [
     (_set("cell.replay", None), "field 'cell.replay': expected true or false, got null null"),
     (_set("cell.runs", 0), "field 'cell.runs': expected an integer >= 1, got int 0"),
     (_set("cell.runs", 99), "field 'cell.runs': 99 but runs_detail has 100 runs"),
-    (lambda doc: committed(OTHER), "field 'cell.id': holds cell 'nim-11/explore-count/replay/trial-0', "
-     "expected 'nim-11/explore-count-gdir/replay/trial-0' (from its path)"),
-    (_set("cell.trial", 3), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
-     "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/replay/trial-3')"),
-    (_set("cell.replay", False), "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
-     "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/no-replay/trial-0')"),
+    (
+        lambda doc: committed(OTHER),
+        "field 'cell.id': holds cell 'nim-11/explore-count/replay/trial-0', "
+        "expected 'nim-11/explore-count-gdir/replay/trial-0' (from its path)",
+    ),
+    (
+        _set("cell.trial", 3),
+        "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
+        "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/replay/trial-3')",
+    ),
+    (
+        _set("cell.replay", False),
+        "field 'cell.id': 'nim-11/explore-count-gdir/replay/trial-0' disagrees with "
+        "cell.env/agent/replay/trial ('nim-11/explore-count-gdir/no-replay/trial-0')",
+    ),
     (_set("fidelity", ""), "field 'fidelity': expected a fidelity name, got str ''"),
     (_set("summary.bonus", 1), "field 'summary.bonus': not a summary key"),
     (_set("summary.steps_avg", KeyError), "field 'summary.steps_avg': missing"),
@@ -307,9 +319,18 @@ EXACT_MESSAGES = [
     (_set("runs_detail.2.draws", -1), "field 'runs_detail[2].draws': expected an integer >= 0, got int -1"),
     (_set("runs_detail.2.steps", True), "field 'runs_detail[2].steps': expected an integer >= 0, got bool true"),
     (_set("provenance", 1), "field 'provenance': expected an object, got int 1"),
-    (_set("provenance.code_hash", "0123456789ABCDEF"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789ABCDEF'"),
-    (_set("provenance.code_hash", "0123456789abcdeX"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcdeX'"),
-    (_set("provenance.code_hash", "0123456789abcde"), "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcde'"),
+    (
+        _set("provenance.code_hash", "0123456789ABCDEF"),
+        "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789ABCDEF'",
+    ),
+    (
+        _set("provenance.code_hash", "0123456789abcdeX"),
+        "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcdeX'",
+    ),
+    (
+        _set("provenance.code_hash", "0123456789abcde"),
+        "field 'provenance.code_hash': expected 16 hex digits, got str '0123456789abcde'",
+    ),
     # repr of 38 x's is exactly 40 characters: printed whole
     (_set("cell.trial", "x" * 38), "field 'cell.trial': expected an integer >= 0, got str '" + "x" * 38 + "'"),
     # 41 characters: the first 37 and "..."
