@@ -157,7 +157,7 @@ def cmd_seed_dependence(args) -> int:
     import io
 
     from gdir import experiments as ex
-    from gdir.results import ResultError, load_result, result_path
+    from gdir.results import load_result, result_path
     from gdir.tables import write_text_atomic
 
     buf = io.StringIO()
@@ -165,11 +165,11 @@ def cmd_seed_dependence(args) -> int:
     out.writerow(["cell", "runs", "draws", "seed_invariant"])
     for cell in ex.robustness_base_cells():
         path = result_path(args.results, cell.id)
+        doc = load_result(path, cell.id)  # a broken file: main() prints its one line
         try:
-            doc = load_result(path, cell.id)
             invariant = ex.seed_invariant(doc)
-        except (ResultError, ValueError) as exc:
-            return _fail(f"{path}: {exc}" if isinstance(exc, ValueError) and not isinstance(exc, ResultError) else str(exc))
+        except ValueError as exc:  # runs without draws (computed before they were recorded)
+            return _fail(f"{path}: {exc}")
         draws = sum(r["draws"] for r in doc["runs_detail"])
         out.writerow([cell.id, len(doc["runs_detail"]), draws, "true" if invariant else "false"])
     write_text_atomic(args.out, buf.getvalue())
@@ -177,13 +177,9 @@ def cmd_seed_dependence(args) -> int:
 
 
 def cmd_robustness(args) -> int:
-    from gdir.results import ResultError
     from gdir.robustness import main as robustness_main
 
-    try:
-        return robustness_main(args)
-    except ResultError as exc:
-        return _fail(str(exc))
+    return robustness_main(args)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -29,6 +29,7 @@ intervals against ``rliable.library.get_interval_estimates`` itself.
 from __future__ import annotations
 
 import zlib
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +41,17 @@ CI_SIZE = 0.95
 
 def _seed(name: str) -> int:
     return zlib.crc32(name.encode())
+
+
+@contextmanager
+def _global_seed(seed: int):
+    """numpy's global generator seeded with ``seed`` (rliable draws from it), restored after."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
 
 
 def _percentile_interval(values: np.ndarray) -> tuple[float, float]:
@@ -105,12 +117,8 @@ def interval(scores: np.ndarray, metric: str, name: str, reps: int = REPS) -> Es
         scores = scores[:, None]
     batch = iqm_batch if metric == "iqm" else mean_batch
     point = float(batch(scores[None])[0])
-    state = np.random.get_state()
-    try:
-        np.random.seed(_seed(name))
+    with _global_seed(_seed(name)):
         idx = _resample_indices(scores.shape[0], scores.shape, reps)[:, 0]
-    finally:
-        np.random.set_state(state)
     tasks = np.arange(scores.shape[1])[None, None, :]
     lo, hi = _percentile_interval(batch(scores[idx, tasks]))
     return Estimate(point, lo, hi, scores.shape[0])
@@ -130,9 +138,7 @@ def probability_of_improvement(
     if x.ndim == 1:
         x, y = x[:, None], y[:, None]
     point = float(_poi_batch(x[None], y[None])[0])
-    state = np.random.get_state()
-    try:
-        np.random.seed(_seed(name) if seed is None else seed)
+    with _global_seed(_seed(name) if seed is None else seed):
         if x.shape == y.shape:
             both = _resample_indices(x.shape[0], x.shape, reps, arrays=2)
             ix, iy = both[:, 0], both[:, 1]
@@ -142,8 +148,6 @@ def probability_of_improvement(
             for r in range(reps):
                 ix[r] = np.random.choice(x.shape[0], x.shape, replace=True)
                 iy[r] = np.random.choice(y.shape[0], y.shape, replace=True)
-    finally:
-        np.random.set_state(state)
     tx = np.arange(x.shape[1])[None, None, :]
     lo, hi = _percentile_interval(_poi_batch(x[ix, tx], y[iy, tx]))
     return Estimate(point, lo, hi, min(x.shape[0], y.shape[0]))
