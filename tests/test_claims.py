@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import REPO, require_file
 
 from gdir import claims as cl
 from gdir.claims import CONTINUOUS, EC, ECG, GE, GEC, GECG, GEG, PPO, make_row, to_frame
+
+PAPER = REPO.parent / "shared" / "paper" / "gdir-paper.txt"
 
 PUB = cl.published_frame()
 
@@ -275,28 +278,20 @@ CASES = [
 ]
 
 
-def test_every_claim_has_cases_and_a_complete_docstring():
+def test_every_claim_has_cases_and_complete_fields():
     assert len(cl.CLAIMS) >= 20
     assert {c.func for c in cl.CLAIMS} == {fn for fn, _, _ in CASES}
     for c in cl.CLAIMS:
         assert c.quote and c.where and c.strict and c.ambiguity, c.name
-        assert c.quote.replace(" ", "") in open(cl.ROOT / "gdir" / "claims.py").read().replace("\n", "").replace(
-            " ", ""
-        ), c.name
 
 
 def test_quotes_are_verbatim():
-    paper = " ".join(open("/work/shared/paper/gdir-paper.txt").read().split()) if _paper_present() else None
-    if paper is None:
-        pytest.skip("paper text not on this machine")
+    """Every quote occurs verbatim (up to line breaks) in the paper; under CI=true a missing
+    paper fails this test instead of skipping it."""
+    paper = require_file(PAPER, "the paper's text")
+    text = " ".join(paper.read_text().split())
     for c in cl.CLAIMS:
-        assert c.quote in paper, c.name
-
-
-def _paper_present():
-    import os
-
-    return os.path.exists("/work/shared/paper/gdir-paper.txt")
+        assert c.quote in text, f"{c.id}: {c.quote[:60]}"
 
 
 @pytest.mark.parametrize(("fn", "true_fill", "false_fill"), CASES, ids=[fn.__name__ for fn, _, _ in CASES])
@@ -366,7 +361,10 @@ def test_across_counts_only_views_that_change_a_cell_read():
     extra = to_frame([make_row("hanoi-7", "random", False, 1, first_solve_run=40)])
     frame = __import__("pandas").concat([base, extra], ignore_index=True)
     frame.loc[frame["trial"] == 0, "seed_invariant"] = True
-    views = [(f"trial {k}", cl.seed_view(frame, k)) for k in cl.seed_trials(frame)]
+    views = []
+    for k in cl.seed_trials(frame):
+        rows, varied = cl.seed_view(frame, k)
+        views.append((f"trial {k}", cl.View(rows, f"trial {k}", frozenset(varied))))
     c = next(c for c in cl.CLAIMS if c.func is cl.hanoi7_only_ec)
     out = cl._across(c, views)
     assert out["counts"] == {"holds": 0, "fails": 1, "n/a": 0} and out["failing"] == ["trial 1"]
@@ -392,3 +390,55 @@ def test_clean_cells_are_go_explore_variants_only():
     assert all(i.split("/")[1] not in cl.TABULAR_AGENTS + cl.PPO_AGENTS for i in ids)
     assert "walled-maze-100/explore-count-random-50/replay/trial-9" in ids
     assert "hanoi-7/explore-count/replay/trial-0" in ids
+
+
+# --- missing data, duplicates, the atomic write (issue 16 item 5) ------------------------------
+
+
+@pytest.mark.parametrize("which", ["--results", "--clean"])
+def test_missing_results_folder_is_a_one_line_error(tmp_path, capsys, which):
+    out = tmp_path / "claims.md"
+    args = ["--results", "results", "--clean", "results-clean-r100", "--out", str(out)]
+    args[args.index(which) + 1] = str(tmp_path / "nowhere")
+    assert cl.main(args) == 1
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and str(tmp_path / "nowhere") in err and "missing" in err
+    assert not out.exists()
+
+
+def test_empty_results_folder_is_a_one_line_error(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    out = tmp_path / "claims.md"
+    assert cl.main(["--results", str(tmp_path / "empty"), "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and str(tmp_path / "empty") in err and "no result" in err
+    assert not out.exists()
+
+
+def test_view_keys_every_row_by_trial_and_instance():
+    row = make_row("hanoi-7", EC, True, 0, first_solve_run=17)
+    with pytest.raises(cl.views.DuplicateRow, match="trial 0 instance 1"):
+        cl.View(to_frame([row, dict(row)]))
+    other = make_row("hanoi-7", EC, True, 1, first_solve_run=30)
+    with pytest.raises(cl.views.DuplicateRow, match="one cell expected"):
+        cl.View(to_frame([row, other]))  # two trials of a cell that is not a repetition: never averaged
+    sets = [make_row("cartpole-50", "ppo-discrete", False, k, first_solve_run=k + 1) for k in range(10)]
+    assert cl.View(to_frame(sets)).first("cartpole-50", "ppo-discrete") == 5.5  # the paper's own repetitions
+
+
+def test_claims_md_is_written_atomically(tmp_path, monkeypatch):
+    """A failing rename (a crash at the last moment) leaves the previous file and no temporary."""
+    import os
+
+    from gdir.results import write_text_atomic
+
+    out = tmp_path / "claims.md"
+    out.write_text("previous\n")
+
+    def fail(src, dst):
+        raise OSError("planted")
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OSError, match="planted"):
+        write_text_atomic(out, "new\n")
+    assert out.read_text() == "previous\n" and [p.name for p in tmp_path.iterdir()] == ["claims.md"]
