@@ -2,7 +2,9 @@
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
-line naming the file and the broken field, never a traceback.
+line naming the file and the broken field, never a traceback; so does ``gdir run`` when a
+module of the cell changed on disk while it computed (:class:`gdir.sources.SourcesChanged`:
+nothing is written).
 """
 
 from __future__ import annotations
@@ -249,10 +251,11 @@ def main(argv: list[str] | None = None) -> int:
 
     args = parser.parse_args(argv)
     from gdir.results import ResultError
+    from gdir.sources import SourcesChanged
 
     try:
         return args.func(args)
-    except ResultError as exc:
+    except (ResultError, SourcesChanged) as exc:
         print(f"gdir: error: {exc}", file=sys.stderr)
         return 1
 

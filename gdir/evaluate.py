@@ -18,17 +18,23 @@ from gdir.summary import SCHEMA, summarise
 
 
 def make_agent(cell: Cell, fidelity: Fidelity = PAPER):
-    """The agent of a cell (a fresh memory)."""
-    from gdir.agents.go_explore import GoExploreAgent
-    from gdir.agents.tabular import QAgent, RandomAgent, TDAgent
+    """The agent of a cell (a fresh memory).
 
+    Each branch imports only its family's modules: a cell runs no module outside its declared
+    code dependencies (:func:`gdir.cell.cell_modules`; tests/test_sources.py checks).
+    """
     agent = cell.agent
-    if agent == "random":
-        return RandomAgent()
-    if agent in ("td-train", "td-test"):
-        return TDAgent(epsilon=1.0)
-    if agent in ("q-train", "q-test"):
-        return QAgent(epsilon=1.0)
+    if cell.family == "tabular":
+        from gdir.agents.tabular import QAgent, RandomAgent, TDAgent
+
+        if agent == "random":
+            return RandomAgent()
+        if agent in ("td-train", "td-test"):
+            return TDAgent(epsilon=1.0)
+        if agent in ("q-train", "q-test"):
+            return QAgent(epsilon=1.0)
+    from gdir.agents.go_explore import GoExploreAgent
+
     r = cell.random_range
     if r is not None:
         if fidelity.random_intrinsic_coordinates:
@@ -52,7 +58,8 @@ def run_episodes(env, agent, cell: Cell, rng: LegacyRandom, fidelity: Fidelity, 
     A record's ``draws`` counts the generator words its run consumed: from the run's reseed
     to the next run's (the next run's Go phase still draws from this run's stream).
     """
-    from gdir.agents.replay import hippocampal_replay
+    if replay:
+        from gdir.agents.replay import hippocampal_replay
 
     repeated = getattr(env, "repeated", False)
     limit = env.step_limit

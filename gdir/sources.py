@@ -1,0 +1,276 @@
+"""What Python actually compiled: the source bytes of every ``gdir`` module, recorded at import.
+
+A result says which code computed it (``provenance.code_hash``).  That is only true if the hash
+is taken from the code this process runs, not from the files on disk when the result is
+written: a module edited while a cell computes (or in a long-lived process, between two cells)
+would otherwise be recorded as the code that ran.  So :func:`install` (called first thing by
+``gdir/__init__.py``) puts an import hook in front of ``sys.meta_path`` for the ``gdir.*``
+modules: its loader reads each module's source bytes once, records them, and compiles exactly
+those bytes (no ``.pyc`` is read or written, so neither a timestamp nor a stale cache can make
+the code that runs differ from the bytes recorded).
+
+- :func:`compiled_code_hash` is a cell's code hash over the recorded bytes of the cell's
+  modules (:func:`gdir.cell.cell_modules`), importing any not yet imported first: the hash of
+  the code this process computes the cell with.
+- :func:`disk_code_hash` is the same hash over the files as they are on disk now (what the
+  workflow plans with; ``gdir.cell.code_hash``).  For unchanged files both are equal, and equal
+  to the definition results have always recorded: sha256 over ``path + NUL + bytes`` of each
+  module in order, first 16 hex digits.
+- :func:`check_unchanged` raises :class:`SourcesChanged` (one line naming the files) when a
+  module's file on disk no longer holds the bytes this process compiled.
+
+``gdir/__init__.py`` itself runs before the hook exists (it installs it), through Python's own
+loader, which may have used a ``.pyc``.  :func:`install` reads its caller's code object (the
+module code of ``gdir/__init__.py`` being executed) and compares it with the compilation of the
+file's bytes read now: equal code objects (same bytecode, constants, names, line table, nested
+code) mean these bytes are, as far as execution can tell, what ran, and they are recorded;
+otherwise (the file changed after Python read it, or a stale ``.pyc``) the module is marked
+unknown and every hash that covers it raises :class:`SourcesChanged`.  ``gdir/sources.py`` (this
+file, imported by ``gdir/__init__.py`` before the hook) is recorded the same way from its own
+module code object; it is plumbing, in no cell's module list.
+
+:func:`import_closure` is the static counterpart for derived outputs (claims, robustness,
+frame, figures): every ``gdir`` module reachable from some modules through ``import``
+statements anywhere in their source (functions' lazy imports included), found with :mod:`ast`.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import importlib
+import importlib.abc
+import importlib.machinery
+import sys
+from collections.abc import Iterable
+from pathlib import Path
+
+PACKAGE = "gdir"
+#: The repository root: module paths are relative to it (``gdir/envs/maze.py``).
+ROOT = Path(__file__).resolve().parent.parent
+
+_compiled: dict[str, bytes] = {}
+"""Repository-relative path -> the source bytes this process compiled for it."""
+_unknown: dict[str, str] = {}
+"""Repository-relative path -> why the bytes that ran are not known."""
+
+
+class SourcesChanged(RuntimeError):
+    """A module's file on disk differs from the bytes this process compiled (or they are unknown)."""
+
+
+def _rel(path: str | Path) -> str:
+    p = Path(path).resolve()
+    try:
+        return p.relative_to(ROOT).as_posix()
+    except ValueError:
+        return p.as_posix()
+
+
+def module_name(rel: str) -> str:
+    """``gdir/envs/__init__.py`` -> ``gdir.envs``; ``gdir/envs/maze.py`` -> ``gdir.envs.maze``."""
+    parts = rel.removesuffix(".py").split("/")
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def module_path(name: str) -> str:
+    """The repository-relative source path of a ``gdir`` module name (package or module)."""
+    rel = name.replace(".", "/")
+    return f"{rel}/__init__.py" if (ROOT / rel).is_dir() else f"{rel}.py"
+
+
+class _RecordingLoader(importlib.machinery.SourceFileLoader):
+    """Compiles the bytes it reads, once, and records them; never reads or writes a ``.pyc``."""
+
+    def get_code(self, fullname):
+        path = self.get_filename(fullname)
+        data = self.get_data(path)
+        code = self.source_to_code(data, path)
+        _compiled[_rel(path)] = data
+        _unknown.pop(_rel(path), None)
+        return code
+
+
+class _Finder(importlib.abc.MetaPathFinder):
+    """Finds ``gdir.*`` modules as Python's path finder would, loaded by :class:`_RecordingLoader`."""
+
+    def find_spec(self, fullname, path, target=None):
+        if not fullname.startswith(PACKAGE + "."):
+            return None
+        spec = importlib.machinery.PathFinder.find_spec(fullname, path)
+        if spec is None or type(spec.loader) is not importlib.machinery.SourceFileLoader:
+            return spec
+        spec.loader = _RecordingLoader(fullname, spec.origin)
+        return spec
+
+
+def _adopt(rel: str, running) -> None:
+    """Record ``rel``'s bytes on disk if they compile to ``running`` (the code object that ran)."""
+    try:
+        data = (ROOT / rel).read_bytes()
+        same = compile(data, str(ROOT / rel), "exec", dont_inherit=True) == running
+    except (OSError, SyntaxError, ValueError) as exc:
+        same, data = False, None
+        _unknown[rel] = f"unreadable ({exc})"
+    if same:
+        _compiled[rel] = data
+        _unknown.pop(rel, None)
+    else:
+        _unknown.setdefault(rel, "changed after Python read it (or a stale .pyc)")
+
+
+def installed() -> bool:
+    return any(isinstance(f, _Finder) for f in sys.meta_path)
+
+
+def install() -> None:
+    """Put the recording hook first on ``sys.meta_path`` (once); adopt ``gdir/__init__.py``.
+
+    Called at module level by ``gdir/__init__.py``: the caller's frame holds the code object
+    that Python's own loader produced for it (see the module docstring).
+    """
+    if installed():
+        return
+    sys.meta_path.insert(0, _Finder())
+    caller = sys._getframe(1)
+    if caller.f_globals.get("__name__") == PACKAGE and caller.f_code.co_name == "<module>":
+        _adopt(module_path(PACKAGE), caller.f_code)
+    else:
+        _unknown[module_path(PACKAGE)] = "imported before the recording hook"
+    for name in list(sys.modules):
+        rel = module_path(name) if name.startswith(PACKAGE + ".") else None
+        if rel and rel not in _compiled and rel != _SELF:
+            _unknown[rel] = "imported before the recording hook"
+
+
+_SELF = _rel(__file__)
+_adopt(_SELF, sys._getframe(0).f_code)
+
+
+def compiled_bytes(rel: str) -> bytes:
+    """The bytes this process compiled for module ``rel``, importing it first if need be."""
+    if rel not in _compiled and rel not in _unknown:
+        if not installed():
+            raise SourcesChanged(f"{rel}: the recording import hook is not installed (gdir.sources.install)")
+        importlib.import_module(module_name(rel))
+        if rel not in _compiled:
+            _unknown[rel] = "loaded by another loader than the recording hook"
+    if rel in _unknown:
+        raise SourcesChanged(f"the code that ran is unknown: {rel} ({_unknown[rel]})")
+    return _compiled[rel]
+
+
+def _digest(items: Iterable[tuple[str, bytes]]) -> str:
+    h = hashlib.sha256()
+    for rel, data in items:
+        h.update(rel.encode())
+        h.update(b"\0")
+        h.update(data)
+    return h.hexdigest()[:16]
+
+
+def hash_compiled(modules: Iterable[str]) -> str:
+    """The code hash of ``modules`` (repository-relative paths) over the bytes this process compiled."""
+    return _digest((rel, compiled_bytes(rel)) for rel in modules)
+
+
+def hash_files(modules: Iterable[str], root: str | Path | None = None) -> str:
+    """The code hash of ``modules`` over the files under ``root`` (default: this checkout) now."""
+    base = Path(root) if root is not None else ROOT
+    return _digest((rel, (base / rel).read_bytes()) for rel in modules)
+
+
+def compiled_code_hash(cell) -> str:
+    """A cell's code hash over the bytes this process compiled (imports its modules first)."""
+    from gdir.cell import cell_modules
+
+    return hash_compiled(cell_modules(cell))
+
+
+def disk_code_hash(cell, root: str | Path | None = None) -> str:
+    """A cell's code hash over its modules' files on disk now (the workflow plans with it)."""
+    from gdir.cell import cell_modules
+
+    return hash_files(cell_modules(cell), root)
+
+
+def changed(modules: Iterable[str]) -> list[str]:
+    """Those of ``modules`` whose file on disk differs from the bytes compiled (or is unreadable)."""
+    out = []
+    for rel in modules:
+        try:
+            same = (ROOT / rel).read_bytes() == compiled_bytes(rel)
+        except (OSError, SourcesChanged):
+            same = False
+        if not same:
+            out.append(rel)
+    return out
+
+
+def check_unchanged(modules: Iterable[str]) -> None:
+    """Raise :class:`SourcesChanged` naming every module of ``modules`` whose file changed."""
+    bad = changed(modules)
+    if bad:
+        raise SourcesChanged(
+            f"sources changed since this process imported them: {', '.join(bad)}"
+            " (the result of the code that ran would be stale; not written)"
+        )
+
+
+# --- the static import graph (derived outputs' code inputs) -----------------------------------
+
+
+def _imports(rel: str, root: Path) -> set[str]:
+    """``gdir`` module names imported anywhere in ``rel`` (function bodies included)."""
+    tree = ast.parse((root / rel).read_bytes(), filename=rel)
+    package = module_name(rel) if rel.endswith("__init__.py") else module_name(rel).rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            found.add(mod)
+            found.update(f"{mod}.{a.name}" for a in node.names)  # `from gdir import experiments`
+    return {m for m in found if m == PACKAGE or m.startswith(PACKAGE + ".")}
+
+
+def _existing(name: str, root: Path) -> str | None:
+    rel = name.replace(".", "/")
+    for cand in (f"{rel}/__init__.py", f"{rel}.py"):
+        if (root / cand).is_file():
+            return cand
+    return None
+
+
+def import_closure(modules: Iterable[str], root: str | Path | None = None) -> tuple[str, ...]:
+    """Every ``gdir`` module (repository-relative path, sorted) that importing ``modules``
+    (dotted names) can execute: their imports, transitively, and each one's parent packages."""
+    base = Path(root) if root is not None else ROOT
+    todo = list(modules)
+    seen: set[str] = set()
+    while todo:
+        name = todo.pop()
+        parts = name.split(".")
+        for i in range(1, len(parts) + 1):  # importing a.b.c runs a/__init__ and a/b/__init__
+            rel = _existing(".".join(parts[:i]), base)
+            if rel is None:
+                if i == len(parts) and name in modules:
+                    raise ValueError(f"no module {name!r} under {base}")
+                continue
+            if rel not in seen:
+                seen.add(rel)
+                todo.extend(_imports(rel, base))
+    return tuple(sorted(seen))
+
+
+def closure_hash(modules: Iterable[str], root: str | Path | None = None) -> str:
+    """The content hash of :func:`import_closure` of ``modules`` (path + NUL + bytes, 16 hex)."""
+    return hash_files(import_closure(modules, root), root)
