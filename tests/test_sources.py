@@ -283,7 +283,9 @@ LOOP = """
         out = Path("out") / f"{cid}.json"
         if out.exists():
             continue
-        write_json_atomic(out, compute_or_restart(parse_cell(cid)))
+        doc = compute_or_restart(parse_cell(cid))
+        doc["ran_edited_code"] = b"# edited" in gdir.sources.compiled_bytes("gdir/envs/nim.py")
+        write_json_atomic(out, doc)
 """
 
 
@@ -295,9 +297,12 @@ def test_a_long_lived_process_restarts_instead_of_writing_old_code(tmp_path):
     assert out.returncode == 0, out.stderr
     new = _reference_hash(cell_modules(parse_cell(NIM)), root)
     assert new != old
-    hashes = {c: json.loads((root / "out" / f"{c}.json").read_bytes())["provenance"]["code_hash"] for c in cells}
+    docs = {c: json.loads((root / "out" / f"{c}.json").read_bytes()) for c in cells}
+    # Never the new hash with the old code: the hash recorded is that of the code that ran.
+    for doc in docs.values():
+        assert doc["provenance"]["code_hash"] == (new if doc["ran_edited_code"] else old)
     # NIM was computed before the edit; NIM2 (edited while computing) and NIM3 by the fresh process.
-    assert hashes == {NIM: old, NIM2: new, NIM3: new}
+    assert {c: d["provenance"]["code_hash"] for c, d in docs.items()} == {NIM: old, NIM2: new, NIM3: new}
     starts = (root / "starts.log").read_text().splitlines()
     pids = {s.split()[0] for s in starts}
     assert [s.split()[1] for s in starts] == ["-", "1"] and len(pids) == 1  # one exec, same process
