@@ -16,8 +16,8 @@ min_version("8.0")
 configfile: "workflow/config.yaml"
 
 
-# `--config compute_ppo=true` (or cell_server=false) arrives as the string "true" (Snakemake reads only True/False as booleans).
-for _key in ("compute_ppo", "cell_server"):
+# `--config compute_ppo=true` arrives as the string "true" (Snakemake reads only True/False as booleans).
+for _key in ("compute_ppo",):
     if isinstance(config.get(_key), str) and config[_key].lower() in ("true", "false"):
         config[_key] = config[_key].lower() == "true"
 

@@ -139,7 +139,6 @@ def main() -> None:
     parser.add_argument("--no-dag", action="store_true", help="the grid through the pool only")
     parser.add_argument("--grid-cells", type=int, default=None, help="only the first N cells of the grid")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--no-cell-server", action="store_true", help="DAG: a fresh `gdir run` process per cell")
     args = parser.parse_args()
     print(f"before: {load()}")
     cpu, wall = median_times([sys.executable, "-c", LOOP], args.repeats)
@@ -152,8 +151,7 @@ def main() -> None:
         ids = grid_ids(args.grid_cells)
         pool_wall = grid(args.workers, ids)
         if not args.no_dag:
-            extra = ("--config", "cell_server=false") if args.no_cell_server else ()
-            dag_wall = dag(args.workers, ids, extra)
+            dag_wall = dag(args.workers, ids, ())
             print(f"DAG / pool wall time: {dag_wall / pool_wall:.2f}")
     print(f"after: {load()}")
 

@@ -1,4 +1,4 @@
-"""Command line: ``gdir run CELL``, ``gdir cells``, ``gdir table N``, ``gdir check``, ``gdir frame``.
+"""Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``, ``gdir frame``.
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
@@ -65,6 +65,12 @@ def cmd_run(args) -> int:
     line = {k: doc["summary"][k] for k in SUMMARY_KEYS}
     print(json.dumps({"cell": cell.id, **line}))
     return 0
+
+
+def cmd_run_many(args) -> int:
+    from gdir.batch import run_many
+
+    return run_many(args, args.argv)
 
 
 def cmd_cells(args) -> int:
@@ -195,6 +201,22 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--runs", type=int, default=None, help="runs per cell (default 100)")
     p.set_defaults(func=cmd_run)
 
+    p = sub.add_parser("run-many", help="compute many cells in one process (gdir/batch.py), skipping current ones")
+    p.add_argument("cells", nargs="*", help="cell ids")
+    p.add_argument(
+        "--from",
+        dest="from_files",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="a file of cell ids, one per line (# comments); may repeat",
+    )
+    p.add_argument("--results", default="results", help="results folder (default results)")
+    p.add_argument("--fidelity", default="paper", help="paper (default), clean, or paper-without:QUIRK[,QUIRK]")
+    p.add_argument("--runs", type=int, default=None, help="runs per cell (default 100)")
+    p.add_argument("--done", help="when every cell is present, write their ids here (atomically)")
+    p.set_defaults(func=cmd_run_many)
+
     p = sub.add_parser("cells", help="print cell ids of the paper's grid")
     p.add_argument("group", nargs="?", default="discrete", choices=("discrete", "continuous", "ppo", "all"))
     p.set_defaults(func=cmd_cells)
@@ -250,6 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_verify)
 
     args = parser.parse_args(argv)
+    args.argv = sys.argv[1:] if argv is None else list(argv)
     from gdir.results import ResultError
     from gdir.sources import SourcesChanged
 

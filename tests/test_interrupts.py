@@ -2,8 +2,8 @@
 uninterrupted run (provenance aside) and leave no partial or temporary file; SIGINT stops cleanly
 and the rerun completes.  Each test runs a slice of the grid in a scratch copy of the workflow.
 
-The fast suite runs a slice of a dozen fast cells; `-m slow` adds a few dozen cells, a kill at
-several points of the run and the run without the cell server (one `gdir run` process per cell).
+The fast suite runs a slice of a dozen fast cells; `-m slow` adds a few dozen cells and a kill at
+several points of the run.
 """
 
 from __future__ import annotations
@@ -143,9 +143,3 @@ def test_sigint_stops_cleanly_and_the_rerun_completes(tmp_path):
 def test_sigkill_at_several_points_of_a_larger_slice(tmp_path, fraction):
     cwd = _scratch(tmp_path, LARGE)
     _kill_unlock_rerun(cwd, LARGE, max(1, int(fraction * len(LARGE))))
-
-
-@pytest.mark.slow
-def test_sigkill_without_the_cell_server(tmp_path):
-    cwd = _scratch(tmp_path, LARGE)
-    _kill_unlock_rerun(cwd, LARGE, len(LARGE) // 3, "--config", "cell_server=false")

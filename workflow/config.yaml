@@ -13,6 +13,3 @@ robustness_instances: 20
 # Compute PPO sets that are not in results/ yet (hours of CPU).  When false, Tables 3, 36 and 39
 # show the sets that have landed and '?' for the others.
 compute_ppo: false
-# Local runs compute cells in forks of one Python with gdir and numpy imported (gdir/runner.py);
-# false: a fresh `gdir run` process per cell.
-cell_server: true

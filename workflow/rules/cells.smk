@@ -26,8 +26,7 @@ rule cell:
     log:
         f"logs/cells/{{cell}}{TAG}.log",
     shell:
-        # `gdir run` through the local cell server when it is up (gdir/runner.py), else itself.
-        "python -m gdir.runner run {wildcards.cell} --out {output} --fidelity {params.fidelity} --runs {params.runs} > {log} 2>&1"
+        "gdir run {wildcards.cell} --out {output} --fidelity {params.fidelity} --runs {params.runs} > {log} 2>&1"
 
 
 if config["compute_ppo"]:
@@ -52,22 +51,3 @@ if config["compute_ppo"]:
             f"logs/cells/{{cell}}{TAG}.log",
         shell:
             "gdir run {wildcards.cell} --out {output} --fidelity {params.fidelity} --runs {params.runs} > {log} 2>&1"
-
-
-
-# The local cell server (gdir/runner.py): one Python with gdir and numpy imported forks each
-# cell, instead of a fresh interpreter per job (about 0.2 s of CPU each).  Started only for a
-# local run that computes something, without --use-conda; stopped when Snakemake ends (and by
-# itself if Snakemake is killed).  These are the workflow's only onstart/onsuccess/onerror hooks.
-
-
-onstart:
-    start_cell_server()
-
-
-onsuccess:
-    stop_cell_server()
-
-
-onerror:
-    stop_cell_server()

@@ -126,54 +126,6 @@ def cell_priority(wildcards):
     return min(int(seconds * 10), 100000)
 
 
-CELL_SERVER = {}
-#: Set for local jobs while the server runs (not a setting: the workflow sets it itself).
-CELL_SERVER_ENV = "GDIR_CELL_SERVER"
-
-
-def start_cell_server():
-    """Start gdir.runner's server for local jobs; they find its socket in CELL_SERVER_ENV."""
-    import shutil
-    import subprocess
-    import sys
-    import tempfile
-
-    from snakemake.settings.types import DeploymentMethod
-
-    if not config.get("cell_server", True) or not workflow.local_exec or not hasattr(os, "pidfd_open"):
-        return
-    if DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method:
-        return  # jobs run in their conda environment, not in Snakemake's
-    path = os.path.join(tempfile.gettempdir(), f"gdir-cells-{os.getpid()}.sock")
-    Path("logs").mkdir(exist_ok=True)
-    with open("logs/cell-server.log", "w") as log:
-        proc = subprocess.Popen(
-            # The interpreter the jobs' `python` is, which need not be Snakemake's.
-            [shutil.which("python") or sys.executable, "-m", "gdir.runner", "serve", path, str(os.getpid())],
-            stdin=subprocess.DEVNULL,
-            stdout=log,
-            stderr=log,
-            start_new_session=True,  # Ctrl-C reaches Snakemake and the jobs; the server follows Snakemake
-        )
-    for _ in range(300):
-        if os.path.exists(path) or proc.poll() is not None:
-            break
-        time.sleep(0.05)
-    if os.path.exists(path):
-        os.environ[CELL_SERVER_ENV] = path
-        CELL_SERVER["proc"] = proc
-    elif proc.poll() is None:  # not up in time: the jobs start their own processes
-        proc.terminate()
-
-
-def stop_cell_server():
-    proc = CELL_SERVER.pop("proc", None)
-    os.environ.pop(CELL_SERVER_ENV, None)
-    if proc is not None:
-        proc.terminate()
-        proc.wait(timeout=30)
-
-
 def wanted(cell):
     """A PPO cell is computed only when asked for or already cached."""
     if cell.family != "ppo" or config["compute_ppo"]:

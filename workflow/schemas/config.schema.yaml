@@ -24,7 +24,5 @@ properties:
     maximum: 1000
   compute_ppo:
     type: boolean
-  cell_server:
-    type: boolean
 required: [tables, runs, fidelity, robustness_seeds, robustness_instances, compute_ppo]
 additionalProperties: false
