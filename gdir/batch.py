@@ -16,11 +16,10 @@ start of seconds.  ``gdir run-many`` pays that once for many cells::
 - A cell that raises is reported (its traceback on stderr) and the others still run; the exit
   code is then 1, and ``--done`` is not written.  ``--done PATH`` is written (atomically, the ids
   one per line) only when every cell is present: the Snakemake rule ``shard`` uses it as its output.
-- When the sources of a cell's modules change on disk while this process runs,
-  :func:`gdir.compute.timed_compute_cell` raises ``gdir.compute.SourcesChanged``; the process
-  then replaces itself with a fresh one (``os.execv``, the same command line, fresh imports),
-  which skips the cells already written and continues.  :func:`_compute` is the one place that
-  computes a cell.
+- When the sources of a cell's modules change on disk while this process runs, it replaces
+  itself with a fresh one (:func:`gdir.compute.compute_or_restart`: ``os.execv``, the same
+  command line, fresh imports), which skips the cells already written and continues; sources
+  that keep changing stop it (exit 1).  :func:`_compute` is the one place that computes a cell.
 
 One JSON line per cell on stdout (``{"cell": ..., "status": "computed" | "present", ...}``), one
 summary line on stderr.
@@ -35,15 +34,6 @@ import sys
 import time
 import traceback
 from pathlib import Path
-
-#: How many times this process re-executed itself because its sources changed (environment).
-REEXECS_ENV = "GDIR_RUN_MANY_REEXECS"
-#: Beyond this many re-executions the sources are changing faster than cells finish: give up.
-MAX_REEXECS = 20
-
-
-class _Restart(Exception):
-    """The sources changed under a running cell: start again with fresh imports."""
 
 
 def read_ids(cells: list[str], files: list[str]) -> list[str]:
@@ -101,43 +91,27 @@ def stale_reason(path: Path, cell, fidelity) -> str | None:
     return None
 
 
-def _compute(cell, fidelity) -> dict:
-    """The one call that computes a cell: the document with provenance, or :class:`_Restart`."""
+def _compute(cell, fidelity, as_command: bool) -> dict:
+    """The one call that computes a cell: the document with provenance.
+
+    As a command, :func:`gdir.compute.compute_or_restart`: when the sources changed since they
+    were imported, the process replaces itself by a fresh one (same command line, fresh
+    imports), which skips the cells already written.  Called as a function (a test, another
+    program), there is no process of its own to replace: ``SourcesChanged`` reaches the caller.
+    """
     from gdir import compute
 
-    changed = getattr(compute, "SourcesChanged", None)  # gdir.compute's check of the imported sources
-    try:
-        return compute.timed_compute_cell(cell, fidelity)
-    except Exception as exc:
-        if changed is not None and isinstance(exc, changed):
-            raise _Restart(str(exc)) from exc
-        raise
+    if as_command:
+        return compute.compute_or_restart(cell, fidelity)
+    return compute.timed_compute_cell(cell, fidelity)
 
 
 def _stop(signum, _frame) -> None:
     raise SystemExit(128 + signum)
 
 
-def _reexec(argv: list[str], why: str) -> int:
-    """Replace this process by a fresh one running the same command (fresh imports)."""
-    count = int(os.environ.get(REEXECS_ENV, "0") or 0)
-    if count >= MAX_REEXECS:
-        print(
-            f"gdir: error: run-many: sources changed {count} times while computing; giving up ({why})", file=sys.stderr
-        )
-        return 1
-    if sys.argv[1:] != argv:  # called as a function (a test, another program), not as a command
-        print(f"gdir: error: run-many: {why}; run the command again", file=sys.stderr)
-        return 75
-    print(f"run-many: {why}; starting again with fresh imports", file=sys.stderr)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os.environ[REEXECS_ENV] = str(count + 1)
-    os.execv(sys.executable, sys.orig_argv)
-    return 1  # not reached
-
-
 def run_many(args, argv: list[str]) -> int:
+    from gdir.compute import SourcesChanged
     from gdir.fidelity import Fidelity
     from gdir.results import remove_stale_temporaries, result_path, write_json_atomic
 
@@ -167,6 +141,7 @@ def run_many(args, argv: list[str]) -> int:
         print(f"gdir: error: --results {args.results!r}: cannot create ({exc.strerror or exc})", file=sys.stderr)
         return 2
 
+    as_command = sys.argv[1:] == list(argv)  # run as `gdir run-many ...`, not called by a program
     previous = signal.signal(signal.SIGTERM, _stop)  # unwind, so a write in progress cleans up
     t0 = time.perf_counter()
     computed = present = 0
@@ -182,10 +157,11 @@ def run_many(args, argv: list[str]) -> int:
             remove_stale_temporaries(path)  # left by a run of this cell that was killed mid-write
             c0 = time.perf_counter()
             try:
-                doc = _compute(cell, fidelity)
+                doc = _compute(cell, fidelity, as_command)
                 write_json_atomic(path, doc)
-            except _Restart as exc:
-                return _reexec(argv, str(exc))
+            except SourcesChanged as exc:  # sources that keep changing: no cell can be computed now
+                print(f"gdir: error: run-many: {cell.id}: {exc}", file=sys.stderr)
+                return 1
             except KeyboardInterrupt:
                 print(f"run-many: interrupted while computing {cell.id}", file=sys.stderr)
                 return 130

@@ -167,21 +167,17 @@ def test_a_kill_loses_only_the_running_cell_and_a_rerun_computes_the_rest(tmp_pa
     assert _temporaries(root) == []
 
 
-# A run-many whose gdir.compute raises SourcesChanged for one cell the first time it is computed,
-# as gdir.compute does when a module's file changed after it was imported.
+# A run-many whose gdir.compute.timed_compute_cell raises SourcesChanged for one cell the first
+# time it is computed, as it does when a module's file changed after it was imported.
 _PLANTED = """
 import os, sys
 import gdir.compute as compute
 
-class SourcesChanged(Exception):
-    pass
-
-compute.SourcesChanged = SourcesChanged
 real = compute.timed_compute_cell
 
 def planted(cell, fidelity):
-    if cell.id == os.environ["PLANTED_CELL"] and (os.environ.get("PLANTED_ALWAYS") or not os.environ.get("GDIR_RUN_MANY_REEXECS")):
-        raise SourcesChanged("gdir/envs/hanoi.py changed since it was imported")
+    if cell.id == os.environ["PLANTED_CELL"] and (os.environ.get("PLANTED_ALWAYS") or not os.environ.get(compute.RESTARTS_ENV)):
+        raise compute.SourcesChanged("gdir/envs/hanoi.py changed since it was imported")
     return real(cell, fidelity)
 
 compute.timed_compute_cell = planted
@@ -204,7 +200,7 @@ def _planted(tmp_path: Path, **env: str) -> subprocess.CompletedProcess:
 def test_changed_sources_restart_the_process_which_skips_the_finished_cells(tmp_path):
     out = _planted(tmp_path)
     assert out.returncode == 0, out.stderr
-    assert out.stderr.count("starting again with fresh imports") == 1, out.stderr
+    assert out.stderr.count("restarting with the current sources") == 1, out.stderr
     assert "gdir/envs/hanoi.py changed" in out.stderr
     # Before the restart: FAST[0] computed; after it (a fresh process): FAST[0] present, the rest computed.
     assert _statuses(out.stdout) == {FAST[0]: ["computed", "present"], FAST[1]: ["computed"], FAST[2]: ["computed"]}
@@ -212,21 +208,22 @@ def test_changed_sources_restart_the_process_which_skips_the_finished_cells(tmp_
 
 
 def test_sources_that_keep_changing_stop_the_process(tmp_path):
-    out = _planted(tmp_path, PLANTED_ALWAYS="1", GDIR_RUN_MANY_REEXECS="19")
+    from gdir.compute import MAX_RESTARTS
+
+    out = _planted(tmp_path, PLANTED_ALWAYS="1")
     assert out.returncode == 1, out.stderr
-    assert out.stderr.count("starting again") == 1
-    assert "sources changed 20 times while computing; giving up" in out.stderr
+    assert out.stderr.count("restarting with the current sources") == MAX_RESTARTS, out.stderr
+    assert f"gave up after {MAX_RESTARTS} restarts" in out.stderr.splitlines()[-1]
+    # Stopped at the changed cell: FAST[0] computed once, then found present by each fresh process.
+    assert _statuses(out.stdout) == {FAST[0]: ["computed"] + ["present"] * MAX_RESTARTS}
 
 
-def test_changed_sources_in_a_function_call_ask_for_a_rerun(tmp_path, monkeypatch):
+def test_changed_sources_in_a_function_call_reach_the_caller(tmp_path, monkeypatch):
     import gdir.compute
 
-    class SourcesChanged(Exception):
-        pass
-
     def changed(cell, fidelity):
-        raise SourcesChanged("gdir/envs/nim.py changed since it was imported")
+        raise gdir.compute.SourcesChanged("gdir/envs/nim.py changed since it was imported")
 
-    monkeypatch.setattr(gdir.compute, "SourcesChanged", SourcesChanged, raising=False)
     monkeypatch.setattr(gdir.compute, "timed_compute_cell", changed)
-    assert main(["run-many", FAST[0], "--results", str(tmp_path)]) == 75  # no exec of the caller
+    assert main(["run-many", FAST[0], "--results", str(tmp_path)]) == 1  # no exec of the caller
+    assert not list(tmp_path.rglob("*.json"))
