@@ -9,25 +9,32 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from gdir.envs import EnvIdError, parse_env_id, split_instance
+from gdir import registry
+from gdir.envs import EnvIdError
 
-TABULAR_AGENTS = ("random", "td-train", "td-test", "q-train", "q-test")
-GO_EXPLORE_AGENTS = (
-    "go-explore",
-    "go-explore-gdir",
-    "go-explore-count",
-    "go-explore-count-gdir",
-    "explore-count",
-    "explore-count-gdir",
-)
-PPO_AGENTS = ("ppo-discrete", "ppo-continuous")
-AGENT_PATTERNS = TABULAR_AGENTS + GO_EXPLORE_AGENTS + ("explore-count-random-R",) + PPO_AGENTS
+#: ``TABULAR_AGENTS``, ``GO_EXPLORE_AGENTS``, ``PPO_AGENTS``: the registered agents of each
+#: family in the paper's order, and ``AGENT_PATTERNS`` all of them (a parametrised agent as its
+#: pattern), read from the registry when first asked for (:func:`__getattr__`): importing this
+#: module imports no agent module, so that a cell imports only its own family's.
+_AGENT_LISTS = {
+    "TABULAR_AGENTS": lambda: registry.agent_names("tabular"),
+    "GO_EXPLORE_AGENTS": lambda: registry.agent_names("go-explore"),
+    "PPO_AGENTS": lambda: registry.agent_names("ppo"),
+    "AGENT_PATTERNS": lambda: registry.agent_names(parametrised=True),
+}
+
+
+def __getattr__(name: str):
+    if name in _AGENT_LISTS:
+        return _AGENT_LISTS[name]()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 REPLAYS = ("replay", "no-replay")
 RUNS = 100
 RANDOM_RANGES = (1, 5, 10, 20, 50)
 RANDOM_TRIALS = 10
 
-_RANDOM = re.compile(r"explore-count-random-(\d+)")
 _TRIAL = re.compile(r"trial-(\d+)")
 
 
@@ -56,17 +63,14 @@ class Cell:
 
     @property
     def family(self) -> str:
-        """``tabular``, ``go-explore`` or ``ppo``."""
-        if self.agent in TABULAR_AGENTS:
-            return "tabular"
-        if self.agent in PPO_AGENTS:
-            return "ppo"
-        return "go-explore"
+        """The agent family (:class:`gdir.registry.AgentFamily`): ``tabular``, ``go-explore``, ``ppo``."""
+        return registry.agent(self.agent).family
 
     @property
     def random_range(self) -> int | None:
-        m = _RANDOM.fullmatch(self.agent)
-        return int(m.group(1)) if m else None
+        """R of the random-range agent ``explore-count-random-R`` (Tables 20-24), else None."""
+        r = registry.agent_params(self.agent).get("R")
+        return int(r) if r is not None else None
 
     def seed(self, run: int) -> int:
         """The seed of run ``run`` (0-based)."""
@@ -80,16 +84,16 @@ def cell_id(cell: Cell) -> str:
 
 
 def agent_has_replay(agent: str) -> bool:
-    return agent in GO_EXPLORE_AGENTS or _RANDOM.fullmatch(agent) is not None
+    """Whether hippocampal replay is available to the agent (:attr:`gdir.registry.AgentSpec.replay`)."""
+    return registry.agent(agent).replay
 
 
-def validate_agent(agent: str) -> None:
-    if agent in TABULAR_AGENTS or agent in GO_EXPLORE_AGENTS or agent in PPO_AGENTS:
-        return
-    m = _RANDOM.fullmatch(agent)
-    if m and int(m.group(1)) >= 1 and not m.group(1).startswith("0"):
-        return
-    raise CellError(f"unknown agent {agent!r}; valid: {', '.join(AGENT_PATTERNS)} (R a positive integer)")
+def validate_agent(agent: str) -> registry.AgentSpec:
+    """The registered spec of an agent id; :class:`CellError` with the closest names if unknown."""
+    try:
+        return registry.agent(agent)
+    except registry.RegistryError as exc:
+        raise CellError(str(exc)) from None
 
 
 def parse_cell(text: str, runs: int = RUNS) -> Cell:
@@ -101,13 +105,13 @@ def parse_cell(text: str, runs: int = RUNS) -> Cell:
         )
     env, agent, replay, trial = parts
     try:
-        family, _ = parse_env_id(env)
-    except EnvIdError as exc:
+        family = registry.lookup_env(env)[0]
+    except (EnvIdError, registry.RegistryError) as exc:
         raise CellError(str(exc)) from None
-    validate_agent(agent)
+    spec = validate_agent(agent)
     if replay not in REPLAYS:
         raise CellError(f"unknown replay {replay!r}; valid: {', '.join(REPLAYS)}")
-    if replay == "replay" and not agent_has_replay(agent):
+    if replay == "replay" and not spec.replay:
         raise CellError(
             f"replay 'replay' is not available for agent {agent!r} (it has no hippocampal replay); valid: no-replay"
         )
@@ -116,49 +120,37 @@ def parse_cell(text: str, runs: int = RUNS) -> Cell:
         raise CellError(f"malformed trial {trial!r}; valid: trial-K with K a non-negative integer")
     k = int(m.group(1))
     cell = Cell(env, agent, replay == "replay", k, runs)
-    if cell.random_range is not None and k >= RANDOM_TRIALS:
-        raise CellError(f"trial {trial!r} out of range for {agent!r}: random-range trials are trial-0..trial-9")
-    if agent in PPO_AGENTS and family not in ("cartpole", "mountaincar"):
-        raise CellError(f"agent {agent!r} runs on cartpole-G[r] and mountaincar[-repeat] only, not {env!r}")
+    if spec.max_trials is not None and k >= spec.max_trials:
+        raise CellError(
+            f"trial {trial!r} out of range for {agent!r}: its trials are trial-0..trial-{spec.max_trials - 1}"
+        )
+    if not registry.applies(spec, family):
+        kinds = " and ".join(spec.applies_to)
+        on = ", ".join(f.full_pattern for f in registry.env_families() if registry.applies(spec, f))
+        raise CellError(f"agent {agent!r} runs on {kinds} environments only ({on}), not {env!r} ({family.kind})")
     return cell
 
 
 # --- code dependencies of a cell (what invalidates its cached result) ------------------------
 
-_COMMON_MODULES = (
-    "gdir/__init__.py",
-    "gdir/rng.py",
-    "gdir/fidelity.py",
-    "gdir/intrinsic.py",
-    "gdir/evaluate.py",
-    "gdir/summary.py",
-    "gdir/cell.py",
-    "gdir/envs/__init__.py",
-    "gdir/envs/base.py",
-)
-_ENV_MODULES = {
-    "maze": ("gdir/envs/maze.py",),
-    "hanoi": ("gdir/envs/hanoi.py",),
-    "nim": ("gdir/envs/nim.py",),
-    "cartpole": ("gdir/envs/classic.py",),
-    "mountaincar": ("gdir/envs/classic.py",),
-}
-_AGENT_MODULES = {
-    "tabular": ("gdir/agents/tabular.py", "gdir/agents/trajectory.py"),
-    "go-explore": ("gdir/agents/go_explore.py", "gdir/agents/replay.py", "gdir/agents/trajectory.py"),
-    "ppo": ("gdir/agents/ppo.py",),
-}
-#: PPO cells use only the PPO protocol, the classic-control environment and the summary: hours
-#: of CPU are not thrown away for an edit that cannot change them.
-_PPO_COMMON = ("gdir/summary.py",)
-
 
 def cell_modules(cell: Cell) -> tuple[str, ...]:
-    """Source files (relative to the repository root) whose content a cell's result depends on."""
-    family, _ = parse_env_id(cell.env)
-    common = _PPO_COMMON if cell.family == "ppo" else _COMMON_MODULES
-    instance = ("gdir/envs/instances.py",) if family != "maze" and split_instance(cell.env)[1] != 1 else ()
-    return common + _ENV_MODULES[family] + instance + _AGENT_MODULES[cell.family]
+    """Source files (relative to their import root, e.g. ``gdir/envs/maze.py``) whose content a
+    cell's result depends on: the shared code its agent family runs, its env family's modules
+    (with the module declaring the family, where the agent family builds through the grammar),
+    the instance modules of an instance S >= 2, the agent family's modules.
+
+    Only the cell's own family records are read, never the list of registered families, so that
+    registering an environment leaves every existing cell's code hash as it was.
+    """
+    family, _, instance = registry.lookup_env(cell.env)
+    agents = registry.agent_family(cell.family)
+    env = tuple(registry.module_path(m) for m in family.modules)
+    if agents.grammar and family.grammar_module not in env:
+        env += (family.grammar_module,)
+    extra = tuple(registry.module_path(m) for m in family.instance_modules) if instance != 1 else ()
+    mods = tuple(registry.module_path(m) for m in (*agents.common, *env, *extra, *agents.modules))
+    return tuple(dict.fromkeys(mods))
 
 
 def code_hash(cell: Cell, root=None) -> str:
@@ -169,7 +161,10 @@ def code_hash(cell: Cell, root=None) -> str:
     base = Path(root) if root is not None else Path(__file__).resolve().parent.parent
     h = hashlib.sha256()
     for rel in cell_modules(cell):
+        path = base / rel
+        if not path.exists():  # a plugin's module, outside this checkout
+            path = registry.source_file(rel)
         h.update(rel.encode())
         h.update(b"\0")
-        h.update((base / rel).read_bytes())
+        h.update(path.read_bytes())
     return h.hexdigest()[:16]

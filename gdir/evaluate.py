@@ -10,40 +10,21 @@ from __future__ import annotations
 
 from collections import Counter
 
+from gdir import registry
 from gdir.cell import Cell
 from gdir.fidelity import PAPER, Fidelity
-from gdir.intrinsic import GDIR, NONE, Intrinsic
 from gdir.rng import LegacyRandom
 from gdir.summary import SCHEMA, summarise
 
 
 def make_agent(cell: Cell, fidelity: Fidelity = PAPER):
-    """The agent of a cell (a fresh memory).
-
-    Each branch imports only its family's modules: a cell runs no module outside its declared
-    code dependencies (:func:`gdir.cell.cell_modules`; tests/test_sources.py checks).
-    """
-    agent = cell.agent
-    if cell.family == "tabular":
-        from gdir.agents.tabular import QAgent, RandomAgent, TDAgent
-
-        if agent == "random":
-            return RandomAgent()
-        if agent in ("td-train", "td-test"):
-            return TDAgent(epsilon=1.0)
-        if agent in ("q-train", "q-test"):
-            return QAgent(epsilon=1.0)
-    from gdir.agents.go_explore import GoExploreAgent
-
-    r = cell.random_range
-    if r is not None:
-        if fidelity.random_intrinsic_coordinates:
-            intrinsic = Intrinsic("random", r, cell.trial, 10)
-        else:
-            intrinsic = Intrinsic("random", r, 0, 1)
-        return GoExploreAgent("explore-count", intrinsic, fidelity)
-    variant = agent.removesuffix("-gdir")
-    return GoExploreAgent(variant, GDIR if agent.endswith("-gdir") else NONE, fidelity)
+    """The agent of a cell (a fresh memory), built by its registered spec (:mod:`gdir.registry`)."""
+    spec = registry.agent(cell.agent)
+    if spec.make is None:
+        raise ValueError(
+            f"{cell.id}: agent {cell.agent!r} has a protocol of its own; compute it with gdir.compute.compute_cell"
+        )
+    return registry.resolve(spec.make)(cell, fidelity)
 
 
 def random_seed(cell: Cell, run: int, fidelity: Fidelity) -> int:
@@ -107,12 +88,13 @@ def run_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
     """
     from gdir.envs import make_env
 
-    if cell.family == "ppo":
-        raise ValueError(f"{cell.id}: a PPO cell; compute it with gdir.compute.compute_cell")
+    spec = registry.agent(cell.agent)
+    if spec.make is None:
+        raise ValueError(f"{cell.id}: a {spec.family} cell; compute it with gdir.compute.compute_cell")
     env = make_env(cell.env)
     agent = make_agent(cell, fidelity)
     rng = LegacyRandom(0)
-    if cell.agent in ("td-test", "q-test"):
+    if spec.train_first:
         # Test runs (epsilon 0) continue from the table the Train runs left.
         run_episodes(env, agent, cell, rng, fidelity, False)
         agent.epsilon = 0.0

@@ -8,15 +8,13 @@ from __future__ import annotations
 
 from functools import cache
 
+from gdir import cell as _cell
+from gdir import registry
 from gdir.cell import (  # noqa: F401  (re-exported)
-    AGENT_PATTERNS,
-    GO_EXPLORE_AGENTS,
-    PPO_AGENTS,
     RANDOM_RANGES,
     RANDOM_TRIALS,
     REPLAYS,
     RUNS,
-    TABULAR_AGENTS,
     Cell,
     CellError,
     agent_has_replay,
@@ -87,35 +85,78 @@ def ppo_env(env: str) -> str:
     return env[:-1] if env.startswith("cartpole") and env.endswith("r") else env
 
 
-AGENT_ROWS = (
-    ("Random", "random"),
-    ("TD-Learning (Train)", "td-train"),
-    ("TD-Learning (Test)", "td-test"),
-    ("Q-Learning (Train)", "q-train"),
-    ("Q-Learning (Test)", "q-test"),
-    ("Go-Explore", "go-explore"),
-    ("Go-Explore GDIR", "go-explore-gdir"),
-    ("Go-Explore-Count", "go-explore-count"),
-    ("Go-Explore-Count GDIR", "go-explore-count-gdir"),
-    ("Explore-Count", "explore-count"),
-    ("Explore-Count GDIR", "explore-count-gdir"),
+#: The agents of the per-agent tables (Tables 8-19, 25-35, 37, 38), in the paper's row order;
+#: replay tables list all 11, no-replay tables the Go-Explore variants (those with replay).
+TABLE_AGENTS = (
+    "random",
+    "td-train",
+    "td-test",
+    "q-train",
+    "q-test",
+    "go-explore",
+    "go-explore-gdir",
+    "go-explore-count",
+    "go-explore-count-gdir",
+    "explore-count",
+    "explore-count-gdir",
 )
+#: ``AGENT_ROWS``: ``(row label, agent)`` of the per-agent tables, the labels the registry's;
+#: ``TABLE3_PPO_ROWS``: Table 3's PPO rows ``(row label, agent)``, averaged over the sets of
+#: Tables 36 and 39; and the agent lists of :mod:`gdir.cell` (re-exported).  Read from the
+#: registry when first asked for (:func:`__getattr__`), so that importing the grid imports no
+#: agent module.
+_FROM_REGISTRY = {
+    "AGENT_ROWS": lambda: tuple((registry.agent_label(a), a) for a in TABLE_AGENTS),
+    "TABLE3_PPO_ROWS": lambda: tuple((registry.agent_label(a), a) for a in _cell.PPO_AGENTS),
+    "TABULAR_AGENTS": lambda: _cell.TABULAR_AGENTS,
+    "GO_EXPLORE_AGENTS": lambda: _cell.GO_EXPLORE_AGENTS,
+    "PPO_AGENTS": lambda: _cell.PPO_AGENTS,
+    "AGENT_PATTERNS": lambda: _cell.AGENT_PATTERNS,
+}
+
+
+def __getattr__(name: str):
+    if name in _FROM_REGISTRY:
+        return _FROM_REGISTRY[name]()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+#: The random-range agent of Tables 20-24 (``explore-count-random-R``).
+RANDOM_AGENT = "explore-count-random-{}"
+#: The environment of the random-range ablation (Tables 4, 20-24) and of Table 5.
+ABLATION_ENV = "walled-maze-100"
+
+
+def random_range_agents(ranges=RANDOM_RANGES) -> list[str]:
+    """The agent ids of the random-range ablation: ``explore-count-random-R`` for each R."""
+    return [RANDOM_AGENT.format(r) for r in ranges]
+
+
+def agent_rows(env: str, replay: bool) -> list[tuple[str, Cell]]:
+    """``(row label, cell)`` of a per-agent table of ``env``: with ``replay``, every agent of
+    :data:`TABLE_AGENTS` that applies to the environment (replay where the agent has it), else
+    the agents that have replay, without it.  Tables 8-38 for the paper's environments."""
+    family = registry.lookup_env(env)[0]
+    rows = []
+    for agent in TABLE_AGENTS:
+        spec = registry.agent(agent)
+        label = registry.agent_label(agent)
+        if not registry.applies(spec, family):
+            continue
+        if spec.replay:
+            rows.append((label, Cell(env, agent, replay)))
+        elif replay:
+            rows.append((label, Cell(env, agent, False)))
+    return rows
 
 
 def table_rows(table: int) -> list[tuple[str, Cell]]:
     """``(row label, cell)`` of a per-agent or per-trial table, in the paper's order."""
     if table in AGENT_TABLES:
-        env, replay = AGENT_TABLES[table]
-        rows = []
-        for label, agent in AGENT_ROWS:
-            if agent in GO_EXPLORE_AGENTS:
-                rows.append((label, Cell(env, agent, replay)))
-            elif replay:
-                rows.append((label, Cell(env, agent, False)))
-        return rows
+        return agent_rows(*AGENT_TABLES[table])
     if table in RANDOM_TABLES:
-        agent = f"explore-count-random-{RANDOM_TABLES[table]}"
-        return [(str(k + 1), Cell("walled-maze-100", agent, True, k)) for k in range(RANDOM_TRIALS)]
+        agent = RANDOM_AGENT.format(RANDOM_TABLES[table])
+        return [(str(k + 1), Cell(ABLATION_ENV, agent, True, k)) for k in range(RANDOM_TRIALS)]
     if table in PPO_TABLES:
         return [(label, Cell(env, agent, False, k)) for label, env, agent in PPO_TABLES[table] for k in range(PPO_SETS)]
     raise KeyError(table)
@@ -196,7 +237,7 @@ def verification_sample(results_root="results") -> list[Cell]:
         "cartpole-50-s2/explore-count-gdir/replay/trial-0",
     ]
     cells = [parse_cell(i) for i in ids]
-    for agent in PPO_AGENTS:
+    for agent in _cell.PPO_AGENTS:
         best = None
         for c in ppo_cells():
             p = Path(results_root) / f"{c.id}.json"
@@ -229,61 +270,48 @@ def robustness_base_cells() -> list[Cell]:
 
 
 def has_instances(env: str) -> bool:
-    """Whether the environment has other instances (unwalled maze, Cart Pole, Mountain Car)."""
-    from gdir.envs import INSTANCE_SUFFIX, parse_env_id
-
-    family, _ = parse_env_id(env)
-    kind = "unwalled-maze" if env.startswith("unwalled-maze-") else family
-    return kind in INSTANCE_SUFFIX
+    """Whether the environment has other instances (its family has an instance suffix)."""
+    return registry.lookup_env(env)[0].instance is not None
 
 
 def instance_env(env: str, instance: int) -> str:
     """The env id of ``instance`` (1: the plain id) of a plain ``env`` id."""
-    from gdir.envs import INSTANCE_SUFFIX, split_instance
-
     if instance == 1:
         return env
-    kind = "unwalled-maze" if env.startswith("unwalled-maze-") else env.split("-")[0]
-    env_id = f"{env}-{INSTANCE_SUFFIX[kind]}{instance}"
-    split_instance(env_id)  # validates
+    family = registry.lookup_env(env)[0]
+    if family.instance is None:
+        raise registry.EnvIdError(f"env {env!r} has one instance; instance {instance} does not exist")
+    env_id = f"{env}-{family.instance.letter}{instance}"
+    registry.lookup_env(env_id)  # validates
     return env_id
 
 
 def door_reachable(env_id: str) -> bool:
-    """Whether the goal can be reached from the start (breadth first over the valid actions).
+    """Whether a goal can be reached from the start (:func:`gdir.envs.base.shortest_path`).
 
     Drawn maze layouts can wall in the start or the door: seeds 10 (N = 10), 15 (N = 20), 2 and
     9 (N = 100) among 2-21.  Such an instance tests no exploration; the robustness grid skips it.
+    An environment that is not a graph (classic control) counts as reachable.
     """
-    from collections import deque
-
     from gdir.envs import make_env
+    from gdir.envs.base import Graph, shortest_path
 
     env = make_env(env_id)
-    if not hasattr(env, "door"):
-        return True
-    succ = env._succ
-    seen = {env.start}
-    queue = deque(seen)
-    while queue:
-        node = queue.popleft()
-        for _, nxt in succ.get(node, ()):
-            if nxt not in seen:
-                seen.add(nxt)
-                queue.append(nxt)
-    return env.door in seen
+    return not isinstance(env, Graph) or shortest_path(env) is not None
 
 
 @cache
 def instance_numbers(env: str, instances: int = ROBUSTNESS_INSTANCES) -> tuple[int, ...]:
     """The robustness instances of a plain env id: the first ``instances`` numbers from 2 on
-    whose goal is reachable (:func:`door_reachable`); none for an environment with one instance."""
-    if not has_instances(env):
+    (skipping those whose goal is unreachable, :func:`door_reachable`, where the family's
+    instances are drawn layouts); none for an environment with one instance."""
+    family = registry.lookup_env(env)[0]
+    if family.instance is None:
         return ()
-    maze = env.startswith("unwalled-maze-")
+    check = family.instance.check_reachable
     out, s = [], 2
     while len(out) < instances:
-        if not maze or door_reachable(instance_env(env, s)):
+        if not check or door_reachable(instance_env(env, s)):
             out.append(s)
         s += 1
     return tuple(out)
@@ -323,7 +351,9 @@ def seed_invariant(result: dict) -> bool:
     return all(r["draws"] == 0 for r in runs)
 
 
-def robustness_cells(seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES) -> list[Cell]:
+def robustness_cells(
+    seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES
+) -> list[Cell]:
     """The robustness grid: seeds of the seed-dependent base cells, then the instance cells.
 
     ``seed_dependent(cell) -> bool`` says whether a base cell draws random numbers (from its

@@ -20,7 +20,8 @@ from pathlib import Path
 import pandas as pd
 
 from gdir import experiments as ex
-from gdir.envs import parse_env_id, split_instance
+from gdir import registry
+from gdir.envs import split_instance
 from gdir.results import load_result
 
 #: Columns of the frame, in order, with their dtypes (FRAME.md).
@@ -56,43 +57,38 @@ COLUMNS: dict[str, str] = {
     "code_hash": "object",
 }
 
-#: Environment families in the paper's order.
-ENV_FAMILIES = ("unwalled-maze", "walled-maze", "hanoi", "nim", "cartpole", "mountaincar")
 
-#: Agents in the paper's row order (Tables 8-19), then the random-range ablation, then PPO.
-PAPER_AGENTS = tuple(a for _, a in ex.AGENT_ROWS)
+def __getattr__(name: str):
+    # Derived from the registry on each access (a plugin's families and agents included).
+    if name == "ENV_FAMILIES":
+        return tuple(f.name for f in registry.env_families())
+    if name == "PAPER_AGENTS":
+        return tuple(a for _, a in ex.AGENT_ROWS)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def env_fields(env: str) -> dict:
-    """``env_base``, ``env_family``, ``size``, ``repeated``, ``instance`` of an env id."""
+    """``env_base``, ``env_family``, ``size``, ``repeated``, ``instance`` of an env id.
+
+    ``size`` and ``repeated`` are the family's (:attr:`gdir.registry.EnvFamily.fields`).
+    """
     base, instance = split_instance(env)
-    family, params = parse_env_id(base)
-    if family == "maze":
-        kind, n = params
-        return dict(env_base=base, env_family=f"{kind}-maze", size=n, repeated=False, instance=instance)
-    if family in ("hanoi", "nim"):
-        return dict(env_base=base, env_family=family, size=params[0], repeated=False, instance=instance)
-    if family == "cartpole":
-        g, repeated = params
-        return dict(env_base=base, env_family=family, size=g, repeated=repeated, instance=instance)
-    return dict(env_base=base, env_family=family, size=pd.NA, repeated=params[0], instance=instance)
+    family, params, _ = registry.lookup_env(base)
+    f = family.fields_of(params)
+    size = pd.NA if f["size"] is None else f["size"]
+    return dict(env_base=base, env_family=family.name, size=size, repeated=bool(f["repeated"]), instance=instance)
 
 
 def agent_fields(agent: str) -> dict:
-    """``agent_base``, ``gdir``, ``random_range`` of an agent id."""
-    cell = ex.Cell("walled-maze-10", agent, False)
-    r = cell.random_range
-    gdir = agent.endswith("-gdir")
-    base = "explore-count" if r is not None else agent.removesuffix("-gdir")
-    return dict(agent_base=base, gdir=gdir, random_range=pd.NA if r is None else r)
+    """``agent_base``, ``gdir``, ``random_range`` of an agent id (its registered spec)."""
+    spec = registry.agent(agent)
+    r = registry.agent_params(agent).get("R")
+    return dict(agent_base=spec.base or agent, gdir=spec.gdir, random_range=pd.NA if r is None else int(r))
 
 
 def _env_sort_key(env_base: str) -> tuple:
-    family, params = parse_env_id(env_base)
-    f = env_fields(env_base)
-    k = params[1] if family == "nim" else 0
-    size = -1 if f["size"] is pd.NA else f["size"]
-    return (ENV_FAMILIES.index(f["env_family"]), size, f["repeated"], k)
+    family, params, _ = registry.lookup_env(env_base)
+    return (registry.env_families().index(family), family.sort_of(params))
 
 
 def env_order(extra: Iterable[str] = ()) -> list[str]:
@@ -101,11 +97,17 @@ def env_order(extra: Iterable[str] = ()) -> list[str]:
     return sorted(set(paper) | set(extra), key=_env_sort_key)
 
 
+def _agent_sort_key(agent: str) -> tuple:
+    spec = registry.agent(agent)
+    params = registry.agent_params(agent)
+    return (spec.order, spec.name, tuple(int(v) if v.isdigit() else v for _, v in sorted(params.items())))
+
+
 def agent_order(extra: Iterable[str] = ()) -> list[str]:
-    """Agent ids in the paper's row order, then ``explore-count-random-R`` by R, then PPO."""
-    ranges = sorted({*ex.RANDOM_RANGES, *(ex.Cell("walled-maze-10", a, False).random_range for a in extra)} - {None})
-    known = [*PAPER_AGENTS, *(f"explore-count-random-{r}" for r in ranges), *ex.PPO_AGENTS]
-    return known + sorted(set(extra) - set(known))
+    """Agent ids in the paper's row order, ``explore-count-random-R`` by R, then PPO (the
+    registry's order, :attr:`gdir.registry.AgentSpec.order`)."""
+    known = [*(a for _, a in ex.AGENT_ROWS), *ex.random_range_agents(), *ex.PPO_AGENTS]
+    return sorted(set(known) | set(extra), key=_agent_sort_key)
 
 
 def cell_row(doc: dict, root: str) -> dict:
@@ -166,7 +168,7 @@ def _typed(rows: list[dict]) -> pd.DataFrame:
         elif col == "agent":
             df[col] = pd.Categorical(df[col], categories=agents, ordered=True)
         elif col == "env_family":
-            df[col] = pd.Categorical(df[col], categories=list(ENV_FAMILIES))
+            df[col] = pd.Categorical(df[col], categories=[f.name for f in registry.env_families()])
         elif col == "agent_base":
             base = list(dict.fromkeys(agent_fields(a)["agent_base"] for a in agents))
             df[col] = pd.Categorical(df[col], categories=base)

@@ -229,8 +229,8 @@ def test_random_walk_is_deterministic(env_id):
 def test_step_limit(env_id):
     env = make_env(env_id)
     family, params = parse_env_id(env_id)
-    if family == "maze":
-        assert env.step_limit == params[1] ** 2
+    if family.endswith("maze"):
+        assert env.step_limit == params[0] ** 2
     elif family == "hanoi":
         assert env.step_limit == 2 ** (params[0] + 2)
     else:
@@ -535,5 +535,5 @@ def test_parse_env_id_errors(bad):
 @pytest.mark.parametrize("env_id", DISCRETE_ENVS)
 def test_parse_env_id_accepts(env_id):
     family, _ = parse_env_id(env_id)
-    assert family in ("maze", "hanoi", "nim")
+    assert family in ("unwalled-maze", "walled-maze", "hanoi", "nim")
     assert make_env(env_id).env_id == env_id

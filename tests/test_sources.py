@@ -333,15 +333,19 @@ PLUMBING = {
 }
 #: PPO sets keep their code hash (summary.py, classic.py, ppo.py: 1.7 CPU-hours of results), so
 #: what ppo.py imports beyond them stays outside its hash: build_env (gdir.envs) and
-#: cell_record (gdir.evaluate), with their imports.  Listed so that a new gap fails this test.
+#: cell_record (gdir.evaluate), with their imports, and the registry's records of the PPO agents
+#: and the classic-control families (gdir.registry.AgentFamily.grammar is False for PPO).
+#: Listed so that a new gap fails this test.
 PPO_FROZEN_GAPS = {
     "gdir/__init__.py",
+    "gdir/agents/ppo_family.py",
     "gdir/cell.py",
     "gdir/envs/__init__.py",
     "gdir/envs/base.py",
+    "gdir/envs/classic_family.py",
     "gdir/evaluate.py",
     "gdir/fidelity.py",
-    "gdir/intrinsic.py",
+    "gdir/registry.py",
     "gdir/rng.py",
 }
 COVERAGE_CELLS = [

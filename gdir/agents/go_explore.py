@@ -244,3 +244,80 @@ class GoExploreAgent:
             ep.step(a, rng)
         entry.selected += 1
         return ep, trajectory
+
+
+# --- the registry records (gdir.registry) ---------------------------------------------------------
+
+#: Trials of the random-range ablation (Tables 20-24): one draw coordinate each.
+RANDOM_TRIALS = 10
+
+
+def make_variant(cell, fidelity: Fidelity = PAPER) -> GoExploreAgent:
+    """The Go-Explore variant of a cell, with GDIR (Tables 6, 7) or without."""
+    from gdir.intrinsic import GDIR
+    from gdir.registry import agent
+
+    spec = agent(cell.agent)
+    return GoExploreAgent(spec.base or spec.name, GDIR if spec.gdir else NONE, fidelity)
+
+
+def make_random_range(cell, fidelity: Fidelity = PAPER) -> GoExploreAgent:
+    """Explore-Count with a random intrinsic reward in [-R, 0] (Tables 20-24)."""
+    r = cell.random_range
+    if fidelity.random_intrinsic_coordinates:
+        intrinsic = Intrinsic("random", r, cell.trial, RANDOM_TRIALS)
+    else:
+        intrinsic = Intrinsic("random", r, 0, 1)
+    return GoExploreAgent("explore-count", intrinsic, fidelity)
+
+
+def _register() -> None:
+    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
+
+    register_agent_family(
+        AgentFamily(
+            name="go-explore",
+            label="Go-Explore",
+            modules=("gdir/agents/go_explore.py", "gdir/agents/replay.py", "gdir/agents/trajectory.py"),
+            common=ALGORITHM4_MODULES,
+            order=2,
+        )
+    )
+    colours = {"go-explore": "#9467bd", "go-explore-count": "#1f77b4", "explore-count": "#d62728"}
+    labels = {"go-explore": "Go-Explore", "go-explore-count": "Go-Explore-Count", "explore-count": "Explore-Count"}
+    order = 6
+    for variant in VARIANTS:
+        for gdir in (False, True):
+            name = f"{variant}-gdir" if gdir else variant
+            register_agent(
+                AgentSpec(
+                    name,
+                    "go-explore",
+                    labels[variant] + (" GDIR" if gdir else ""),
+                    colours[variant],
+                    order,
+                    replay=True,
+                    gdir=gdir,
+                    base=variant if gdir else None,
+                    accent="#ff7f0e" if name == "explore-count-gdir" else None,
+                    make=make_variant,
+                )
+            )
+            order += 1
+    register_agent(
+        AgentSpec(
+            "explore-count-random-R",
+            "go-explore",
+            "Explore-Count random [-{R},0]",
+            "k",
+            order,
+            replay=True,
+            base="explore-count",
+            make=make_random_range,
+            pattern=r"explore-count-random-(?P<R>[1-9][0-9]*)",
+            max_trials=RANDOM_TRIALS,
+        )
+    )
+
+
+_register()

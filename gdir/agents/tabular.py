@@ -117,3 +117,47 @@ class QAgent:
                 best_next = q
         self.Q[(key, action)] = ep.reward + GAMMA * best_next
         return action
+
+
+# --- the registry records (gdir.registry) ---------------------------------------------------------
+
+
+def make_random(cell, fidelity) -> RandomAgent:
+    return RandomAgent()
+
+
+def make_td(cell, fidelity) -> TDAgent:
+    """TD-Learning, epsilon 1 (a Test cell sets 0 after its Train runs, Algorithm 4)."""
+    return TDAgent(epsilon=1.0)
+
+
+def make_q(cell, fidelity) -> QAgent:
+    return QAgent(epsilon=1.0)
+
+
+def _register() -> None:
+    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
+
+    register_agent_family(
+        AgentFamily(
+            name="tabular",
+            label="Tabular",
+            modules=("gdir/agents/tabular.py", "gdir/agents/trajectory.py"),
+            common=ALGORITHM4_MODULES,
+            order=1,
+        )
+    )
+    for order, (name, label, colour, make, test) in enumerate(
+        (
+            ("random", "Random", "#7f7f7f", make_random, False),
+            ("td-train", "TD-Learning (Train)", "#bcbd22", make_td, False),
+            ("td-test", "TD-Learning (Test)", "#17becf", make_td, True),
+            ("q-train", "Q-Learning (Train)", "#8c564b", make_q, False),
+            ("q-test", "Q-Learning (Test)", "#e377c2", make_q, True),
+        ),
+        start=1,
+    ):
+        register_agent(AgentSpec(name, "tabular", label, colour, order, make=make, train_first=test))
+
+
+_register()

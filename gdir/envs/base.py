@@ -20,6 +20,7 @@ successors of a node, its key, its extrinsic reward, whether it ends the episode
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Hashable
 from dataclasses import dataclass
 from typing import Any
@@ -198,3 +199,31 @@ class GraphEpisode:
             nxt.step(a, None)
             out.append((a, nxt.key, nxt.reward, nxt.intrinsic(), nxt))
         return tuple(out)
+
+
+def shortest_path(graph: Graph) -> list[Hashable] | None:
+    """Nodes of a shortest path from the start to a goal node (extrinsic reward 1), start and goal
+    included, or None if no goal can be reached.
+
+    Breadth-first search over :meth:`Graph.successors` in the canonical action order (so the path
+    is the first shortest one in that order); a terminal node ends a path.  The one BFS of the
+    package: the maze figures' optimum, the robustness grid's reachability test of a drawn layout.
+    """
+    start = graph.start
+    parent: dict[Hashable, Hashable | None] = {start: None}
+    queue = deque([start])
+    while queue:
+        node = queue.popleft()
+        if graph.goal_of(node) == 1:
+            path = []
+            while node is not None:
+                path.append(node)
+                node = parent[node]
+            return path[::-1]
+        if graph.terminal_of(node):
+            continue
+        for _, nxt in graph.successors(node):
+            if nxt not in parent:
+                parent[nxt] = node
+                queue.append(nxt)
+    return None

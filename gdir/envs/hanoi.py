@@ -59,3 +59,46 @@ class Hanoi(Graph):
             extrinsic_reward="1 if the goal is reached before the step limit, 0 otherwise",
             intrinsic_reward="(Number of disks matching goal state - N)/N",
         )
+
+
+# --- the registry record (gdir.registry) ---------------------------------------------------------
+
+
+def parse_id(env_id: str) -> tuple | None:
+    """``hanoi-N`` (N >= 1 disks) -> ``(N,)``."""
+    import re
+
+    from gdir.registry import EnvIdError
+
+    m = re.fullmatch(r"hanoi-(0|[1-9][0-9]*)", env_id)
+    if m is None:
+        return None
+    n = int(m.group(1))
+    if n < 1:
+        raise EnvIdError(f"env {env_id!r}: Hanoi needs N >= 1 disks, got {n}")
+    return (n,)
+
+
+def _register() -> None:
+    from gdir.registry import EnvFamily, register_env
+
+    register_env(
+        EnvFamily(
+            name="hanoi",
+            pattern="hanoi-N",
+            parse=parse_id,
+            build=lambda p, instance: Hanoi(*p),
+            kind="discrete",
+            label="Towers of Hanoi",
+            gdir="(Number of disks matching goal state - N)/N",
+            modules=("gdir/envs/hanoi.py",),
+            order=3,
+            env_label=lambda p: f"Towers of Hanoi {p[0]}",
+            env_title=lambda p: f"Towers of Hanoi with {p[0]} disks",
+            fields=lambda p: {"size": p[0]},
+            examples=("hanoi-3", "hanoi-7"),
+        )
+    )
+
+
+_register()

@@ -140,3 +140,69 @@ def walled_bricks(n: int) -> frozenset[tuple[int, int]]:
     walls.discard((0, 0))
     walls.discard((n - 1, n - 1))
     return frozenset(walls)
+
+
+# --- the registry records (gdir.registry): Unwalled and Walled Maze ------------------------------
+
+
+def _parse(env_id: str, kind: str) -> tuple | None:
+    import re
+
+    from gdir.registry import EnvIdError
+
+    m = re.fullmatch(rf"{kind}-maze-(0|[1-9][0-9]*)", env_id)
+    if m is None:
+        return None
+    n = int(m.group(1))
+    if n < 4:
+        raise EnvIdError(f"env {env_id!r}: maze size N must be >= 4, got {n}")
+    return (n,)
+
+
+def parse_unwalled(env_id: str) -> tuple | None:
+    """``unwalled-maze-N`` (N >= 4) -> ``(N,)``."""
+    return _parse(env_id, "unwalled")
+
+
+def parse_walled(env_id: str) -> tuple | None:
+    """``walled-maze-N`` (N >= 4) -> ``(N,)``."""
+    return _parse(env_id, "walled")
+
+
+def _register() -> None:
+    from gdir.registry import EnvFamily, InstanceSuffix, register_env
+
+    gdir = "-(Manhattan distance of agent to door)/(Height+Width-2)"
+    common = dict(kind="discrete", gdir=gdir, modules=("gdir/envs/maze.py",), fields=lambda p: {"size": p[0]})
+    register_env(
+        EnvFamily(
+            name="unwalled-maze",
+            pattern="unwalled-maze-N",
+            parse=parse_unwalled,
+            build=lambda p, instance: UnwalledMaze(p[0], layout_seed=instance),
+            label="Unwalled Maze",
+            order=1,
+            instance=InstanceSuffix(
+                "l", "the brick layout: bricks drawn from a generator seeded with S instead of 1", check_reachable=True
+            ),
+            env_label=lambda p: f"Unwalled Maze {p[0]}x{p[0]}",
+            examples=("unwalled-maze-10", "unwalled-maze-20", "unwalled-maze-100"),
+            **common,
+        )
+    )
+    register_env(
+        EnvFamily(
+            name="walled-maze",
+            pattern="walled-maze-N",
+            parse=parse_walled,
+            build=lambda p, instance: WalledMaze(p[0]),
+            label="Walled Maze",
+            order=2,
+            env_label=lambda p: f"Walled Maze {p[0]}x{p[0]}",
+            examples=("walled-maze-10", "walled-maze-20", "walled-maze-100"),
+            **common,
+        )
+    )
+
+
+_register()

@@ -67,3 +67,49 @@ class Nim(Graph):
             extrinsic_reward="1 if the agent removes the last matchstick, 0 otherwise",
             intrinsic_reward="-Matchsticks remaining after move/N",
         )
+
+
+# --- the registry record (gdir.registry) ---------------------------------------------------------
+
+
+def parse_id(env_id: str) -> tuple | None:
+    """``nim-N`` (K = 3) or ``nim-N-kK`` (K != 3), N, K >= 1 -> ``(N, K)``."""
+    import re
+
+    from gdir.registry import EnvIdError
+
+    m = re.fullmatch(r"nim-(0|[1-9][0-9]*)(?:-k(0|[1-9][0-9]*))?", env_id)
+    if m is None:
+        return None
+    n = int(m.group(1))
+    k = int(m.group(2)) if m.group(2) is not None else 3
+    if n < 1 or k < 1:
+        raise EnvIdError(f"env {env_id!r}: Nim needs N >= 1 matches and K >= 1, got N={n}, K={k}")
+    if m.group(2) is not None and k == 3:
+        raise EnvIdError(f"env {env_id!r}: write K = 3 as 'nim-{n}' (one id per environment)")
+    return (n, k)
+
+
+def _register() -> None:
+    from gdir.registry import EnvFamily, register_env
+
+    register_env(
+        EnvFamily(
+            name="nim",
+            pattern="nim-N[-kK]",
+            parse=parse_id,
+            build=lambda p, instance: Nim(*p),
+            kind="discrete",
+            label="Nim",
+            gdir="-Matchsticks remaining after move/N",
+            modules=("gdir/envs/nim.py",),
+            order=4,
+            env_label=lambda p: f"Nim {p[0]}" + ("" if p[1] == 3 else f"-k{p[1]}"),
+            env_title=lambda p: f"Nim with {p[0]} matches" + ("" if p[1] == 3 else f" (remove 1-{p[1]})"),
+            fields=lambda p: {"size": p[0]},
+            examples=("nim-11", "nim-21", "nim-1001"),
+        )
+    )
+
+
+_register()
