@@ -30,7 +30,7 @@ from gdir.tables import DASH, MISSING, table_data, write_text_atomic
 CLASSES = ("exact", "consistent", "known deviation", "missing", "mismatch")
 RANK = {c: i for i, c in enumerate(CLASSES)}
 ALPHA = 0.05
-PPO_ROWS_TABLE3 = {"PPO (Discretized State)": "ppo-discrete", "PPO (Continuous State)": "ppo-continuous"}
+PPO_ROWS_TABLE3 = dict(ex.TABLE3_PPO_ROWS)
 
 
 def cell_name(table: int, row: str, column: str) -> str:
@@ -149,7 +149,7 @@ def classify(published: dict, results_root, ledger: dict) -> list[dict]:
             test = ppo_tests.get((t, row))
         elif t == 3 and row in PPO_ROWS_TABLE3:
             env = ex.ppo_env(ex.AGENT_TABLES[dict(_t3_columns())[column]][0])
-            src = 36 if env.startswith("cartpole") else 39
+            src = ex.ppo_table_of(env)
             label = next(lab for lab, e, a in ex.PPO_TABLES[src] if e == env and a == PPO_ROWS_TABLE3[row])
             test = ppo_tests.get((src, label))
             if (src, label) not in ppo_tests:

@@ -1,4 +1,5 @@
-"""Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``, ``gdir frame``.
+"""Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``,
+``gdir frame``, ``gdir envs`` and ``gdir agents`` (what the registry knows).
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
@@ -76,14 +77,34 @@ def cmd_run_many(args) -> int:
 def cmd_cells(args) -> int:
     from gdir import experiments as ex
 
-    groups = {
-        "discrete": ex.discrete_cells,
-        "continuous": ex.continuous_cells,
-        "ppo": ex.ppo_cells,
-        "all": ex.all_cells,
-    }
-    for cell in groups[args.group]():
+    for cell in ex.CELL_GROUPS[args.group]():
         print(cell.id)
+    return 0
+
+
+def cmd_envs(args) -> int:
+    """List the registered environment families (the paper's, then the plugins' of ``gdir.envs``)."""
+    from gdir import registry
+
+    try:
+        families = registry.env_families(plugins=True)
+    except registry.RegistryError as exc:
+        return _fail(str(exc))
+    print("family\tids\tkind\tinstances\tsource")
+    for f in families:
+        inst = f"-{f.instance.letter}S: {f.instance.varies}" if f.instance else "one"
+        print(f"{f.name}\t{f.full_pattern}\t{f.kind}\t{inst}\t{f.source}")
+    return 0
+
+
+def cmd_agents(args) -> int:
+    """List the registered agents: family, label, kinds of environment, replay, GDIR twin."""
+    from gdir import registry
+
+    print("agent\tfamily\tlabel\tapplies to\treplay\tgdir twin")
+    for a in registry.agents():
+        twin = a.gdir_twin or ""
+        print(f"{a.name}\t{a.family}\t{a.label}\t{','.join(a.applies_to)}\t{'yes' if a.replay else 'no'}\t{twin}")
     return 0
 
 
@@ -218,8 +239,16 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_run_many)
 
     p = sub.add_parser("cells", help="print cell ids of the paper's grid")
-    p.add_argument("group", nargs="?", default="discrete", choices=("discrete", "continuous", "ppo", "all"))
+    from gdir.experiments import CELL_GROUPS
+
+    p.add_argument("group", nargs="?", default="discrete", choices=tuple(CELL_GROUPS))
     p.set_defaults(func=cmd_cells)
+
+    p = sub.add_parser("envs", help="list the environment families (the paper's and the gdir.envs plugins')")
+    p.set_defaults(func=cmd_envs)
+
+    p = sub.add_parser("agents", help="list the agents (family, label, kinds, replay, GDIR twin)")
+    p.set_defaults(func=cmd_agents)
 
     p = sub.add_parser("table", help="render one table from results/")
     p.add_argument("number", type=int)

@@ -78,6 +78,19 @@ PPO_TABLES: dict[int, tuple[tuple[str, str, str], ...]] = {
     ),
 }
 PPO_SETS = 10
+#: Tables 6 and 7: the environments whose specifications they list.
+SPEC_TABLES: dict[int, tuple[str, ...]] = {
+    6: ("unwalled-maze-10", "walled-maze-10", "hanoi-3", "nim-11"),
+    7: ("cartpole-50", "mountaincar"),
+}
+
+
+def ppo_table_of(env: str) -> int:
+    """The PPO table (36 or 39) whose rows hold the sets of ``env``."""
+    for table, rows in PPO_TABLES.items():
+        if any(e == env for _, e, _ in rows):
+            return table
+    raise KeyError(f"no PPO table has sets of {env!r}; PPO tables: {', '.join(map(str, PPO_TABLES))}")
 
 
 def ppo_env(env: str) -> str:
@@ -125,6 +138,22 @@ def __getattr__(name: str):
 RANDOM_AGENT = "explore-count-random-{}"
 #: The environment of the random-range ablation (Tables 4, 20-24) and of Table 5.
 ABLATION_ENV = "walled-maze-100"
+
+
+#: The maze figures (Tables 6-7 drawn, with paths): the paper's mazes, and the agents whose best
+#: solving path each draws (Tables 8-10, 14-16, with replay).
+PAPER_MAZES = tuple(f"{kind}-maze-{n}" for kind in ("unwalled", "walled") for n in (10, 20, 100))
+PATH_AGENTS = ("explore-count", "explore-count-gdir", "go-explore-count-gdir")
+#: The beyond-the-paper sizes figure: Unwalled and Walled Maze N = 10, 20, ..., 100 for the four
+#: count-based agents with replay (N = 10, 20, 100 are the paper's own cells).
+SIZE_FAMILIES = ("unwalled-maze", "walled-maze")
+SIZES = tuple(range(10, 101, 10))
+SIZE_AGENTS = ("go-explore-count", "go-explore-count-gdir", "explore-count", "explore-count-gdir")
+
+
+def size_env(family: str, n: int) -> str:
+    """The env id of the maze of ``family`` with size ``n`` (the sizes figure)."""
+    return f"{family}-{n}"
 
 
 def random_range_agents(ranges=RANDOM_RANGES) -> list[str]:
@@ -180,6 +209,10 @@ def ppo_cells() -> list[Cell]:
 
 def all_cells() -> list[Cell]:
     return _unique(discrete_cells() + continuous_cells() + ppo_cells())
+
+
+#: The groups of ``gdir cells GROUP`` (the workflow's rules split the same way).
+CELL_GROUPS = {"discrete": discrete_cells, "continuous": continuous_cells, "ppo": ppo_cells, "all": all_cells}
 
 
 def table_cells(table: int) -> list[Cell]:
@@ -251,6 +284,30 @@ def verification_sample(results_root="results") -> list[Cell]:
         if best is not None:
             cells.append(best[1])
     return cells
+
+
+# --- environments beyond the paper (config `extra_envs`, `snakemake beyond`) -----------------------
+
+
+def extra_env(env: str) -> str:
+    """A plain env id of a registered family (a plugin's included), validated: :class:`CellError`
+    with the closest valid names if no family knows it, or if it names an instance (the grid
+    adds instances itself)."""
+    try:
+        family, _, instance = registry.lookup_env(env)
+    except (registry.EnvIdError, registry.RegistryError) as exc:
+        raise CellError(f"extra_envs: {exc}") from None
+    if instance != 1:
+        raise CellError(f"extra_envs: {env!r} names instance {instance}; list the plain id, the grid adds instances")
+    return env
+
+
+def beyond_base_cells(envs) -> list[Cell]:
+    """Trial 0 of every agent row of the paper (Tables 8-38) that applies to each of ``envs``:
+    the replay table's rows (every agent, replay where it has it), then the no-replay rows (the
+    agents with replay, without it).  The robustness grid's seeds and instances vary them
+    (:func:`seed_cells`, :func:`instance_cells`)."""
+    return _unique(c for env in envs for replay in (True, False) for _, c in agent_rows(extra_env(env), replay))
 
 
 # --- the robustness study (beyond the paper) -------------------------------------------------

@@ -155,11 +155,12 @@ def probability_of_improvement(
 
 # --- the robustness report ------------------------------------------------------------------
 
-GDIR_TWINS = (
-    ("go-explore-gdir", "go-explore"),
-    ("go-explore-count-gdir", "go-explore-count"),
-    ("explore-count-gdir", "explore-count"),
-)
+def __getattr__(name: str):
+    if name == "GDIR_TWINS":  # (with GDIR, without), from the registry
+        from gdir.registry import gdir_twins
+
+        return gdir_twins()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _paper_first_solve(published: dict, table: int, label: str) -> float | None:
@@ -277,17 +278,17 @@ def improvements(frame, seeds: int, instances: int) -> list[dict]:
 
     Over seeds and over instances; the comparison uses the runs both sides have.
     """
-    from gdir import experiments as ex
+    from gdir import registry
 
     by_key = {}
     for table, _, cell in base_rows():
         by_key[(cell.env, cell.agent, cell.replay)] = (table, cell)
     pairs = []
     for env, agent, replay in by_key:
-        for better, worse in GDIR_TWINS:
+        for better, worse in registry.gdir_twins():
             if agent == better and (env, worse, replay) in by_key:
                 pairs.append(("GDIR", env, replay, better, worse, (env, better, replay), (env, worse, replay)))
-        if replay and agent in ex.GO_EXPLORE_AGENTS and (env, agent, False) in by_key:
+        if replay and registry.agent(agent).replay and (env, agent, False) in by_key:
             pairs.append(("replay", env, True, agent, agent, (env, agent, True), (env, agent, False)))
     out = []
     for kind, env, replay, a, b, key_a, key_b in pairs:
@@ -356,10 +357,12 @@ HEADER = [
 
 
 def _rows(report) -> list[list[str]]:
+    from gdir import registry
+
     rows = []
     for e in report["cells"]:
-        tabular = e["agent"] in ("random", "td-train", "td-test", "q-train", "q-test")
-        agent = e["row"] + ("" if e["replay"] or tabular else " (no replay)")
+        # a no-replay row is marked only where the agent has replay (the Go-Explore variants)
+        agent = e["row"] + ("" if e["replay"] or not registry.agent(e["agent"]).replay else " (no replay)")
         paper = "" if e["paper"] is None else _fmt(e["paper"])
         rows.append([str(e["table"]), e["env"], agent, paper, _fmt(e["ours"])] + _seed_cell(e) + _instance_cell(e))
     return rows
@@ -381,8 +384,7 @@ def _summary_lines(report) -> list[str]:
         f"the paper's first solve run lies outside the 95% interval of the IQM for {len(outside_s)} of "
         f"{len(seeded)} seed-dependent cells.",
         f"- Over instances ({report['instances']} per environment; present: {', '.join(map(str, inst_n)) or 'none'}): "
-        f"outside for {len(outside_i)} of {len(inst)} cells. Walled Maze, Towers of Hanoi and Nim have one instance "
-        f"(fixed structure and start).",
+        f"outside for {len(outside_i)} of {len(inst)} cells. {_one_instance(cells)} (fixed structure and start).",
     ]
     skipped = report.get("skipped_instances") or {}
     if skipped:
@@ -392,6 +394,19 @@ def _summary_lines(report) -> list[str]:
             f"start or the door walled in by bricks) tests no exploration and is skipped, the next number taken: {listed}."
         )
     return lines
+
+
+def _one_instance(cells) -> str:
+    """``Walled Maze, Towers of Hanoi and Nim have one instance``: the families of the report's
+    environments without an instance suffix, in the paper's order."""
+    from gdir import envs, registry
+
+    present = {envs.env_family(e["env"]).name for e in cells}
+    labels = [f.label for f in registry.env_families() if f.name in present and f.instance is None]
+    if not labels:
+        return "Every environment has instances."
+    names = labels[0] if len(labels) == 1 else ", ".join(labels[:-1]) + " and " + labels[-1]
+    return f"{names} {'has' if len(labels) == 1 else 'have'} one instance"
 
 
 def _improvement_rows(report) -> list[list[str]]:

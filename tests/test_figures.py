@@ -330,10 +330,10 @@ def test_beyond_sizes_one_point_per_size(frame):
     for ax, kind in zip(fig.axes, ["unwalled"] * 3 + ["walled"] * 3, strict=True):
         assert ax.get_title() == f"{kind.capitalize()} Maze" and ax.get_xlabel().startswith("maze size N")
         for agent in SIZE_AGENTS:
-            (ln,) = _by_gid(ax, f"{kind}:{agent}")
+            (ln,) = _by_gid(ax, f"{kind}-maze:{agent}")
             assert list(ln.get_xdata()) == list(SIZES)
         if ax.get_ylabel() == "min steps to solve":
-            (ln,) = _by_gid(ax, f"{kind}:explore-count-gdir")
+            (ln,) = _by_gid(ax, f"{kind}-maze:explore-count-gdir")
             want = [f.loc[f"{kind}-maze-{n}/explore-count-gdir/replay/trial-0", "steps_min"] for n in SIZES]
             assert list(ln.get_ydata()) == want
             assert len(_by_gid(ax, "bfs")) == (kind == "walled")

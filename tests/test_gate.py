@@ -473,7 +473,7 @@ def test_templates_refuse_undefined_names():
 def test_write_text_atomic(tmp_path, monkeypatch):
     import importlib
 
-    render_mod = importlib.import_module("gdir.tables.render")  # the package re-exports render()
+    render_mod = importlib.import_module("gdir.results")  # the one atomic writer (gdir.tables re-exports it)
 
     path = tmp_path / "deep" / "er" / "table_99.md"
     render_mod.write_text_atomic(path, "one\n")
@@ -615,7 +615,7 @@ def test_write_text_atomic_reraises_the_original_error(tmp_path, monkeypatch):
     error, not a FileNotFoundError from the clean-up."""
     import importlib
 
-    render_mod = importlib.import_module("gdir.tables.render")
+    render_mod = importlib.import_module("gdir.results")
 
     def failing_replace(src, dst):
         os.unlink(src)

@@ -13,3 +13,8 @@ robustness_instances: 20
 # Compute PPO sets that are not in results/ yet (hours of CPU).  When false, Tables 3, 36 and 39
 # show the sets that have landed and '?' for the others.
 compute_ppo: false
+# Environments beyond the paper (`snakemake -j2 beyond`): env ids of any registered family,
+# including a plugin's (entry-point group `gdir.envs`; `gdir envs` lists them), e.g.
+# [walled-maze-30, hanoi-4].  They get every agent row of the paper that applies, with the
+# robustness grid's seeds and instances; no paper cell, table or check changes.
+extra_envs: []

@@ -9,16 +9,13 @@ the records it returns are the cell's ``runs_detail``; the tests assert it.
 
 from __future__ import annotations
 
-from collections import deque
-
+from gdir import registry
 from gdir.agents.trajectory import to_list
 from gdir.cell import Cell, code_hash
+from gdir.experiments import PAPER_MAZES, PATH_AGENTS
 from gdir.fidelity import PAPER
 
-#: The agents whose best path the maze figures draw (Tables 8-10, 14-16, with replay).
-PATH_AGENTS = ("explore-count", "explore-count-gdir", "go-explore-count-gdir")
-#: The mazes of the paper (Tables 6-7).
-PAPER_MAZES = tuple(f"{kind}-maze-{n}" for kind in ("unwalled", "walled") for n in (10, 20, 100))
+__all__ = ["PAPER_MAZES", "PATH_AGENTS", "best_paths", "record_runs", "shortest_path", "walk", "write_paths"]
 
 
 class _Recorder:
@@ -53,8 +50,8 @@ def record_runs(cell: Cell, fidelity=PAPER) -> tuple[list[dict], list[list[int]]
     from gdir.evaluate import make_agent, run_episodes
     from gdir.rng import LegacyRandom
 
-    if cell.family != "go-explore":
-        raise ValueError(f"{cell.id}: trajectories are recorded for Go-Explore variants only")
+    if not registry.agent(cell.agent).replay:
+        raise ValueError(f"{cell.id}: trajectories are recorded for Go-Explore variants only (agents with replay)")
     env = make_env(cell.env)
     agent = _Recorder(make_agent(cell, fidelity), env.step_limit)
     records = run_episodes(env, agent, cell, LegacyRandom(0), fidelity, cell.replay)
@@ -78,22 +75,13 @@ def walk(env, actions: list[int]) -> list[int]:
 
 
 def shortest_path(env) -> list[int]:
-    """Nodes of a shortest start-to-door path (breadth-first search, canonical action order)."""
-    parent = {env.start: None}
-    queue = deque([env.start])
-    while queue:
-        node = queue.popleft()
-        if node == env.door:
-            path = []
-            while node is not None:
-                path.append(node)
-                node = parent[node]
-            return path[::-1]
-        for _, nxt in env.successors(node):
-            if nxt not in parent:
-                parent[nxt] = node
-                queue.append(nxt)
-    raise ValueError(f"{env.env_id}: the door cannot be reached")
+    """Nodes of a shortest start-to-door path (:func:`gdir.envs.base.shortest_path`, the one BFS)."""
+    from gdir.envs.base import shortest_path as bfs
+
+    path = bfs(env)
+    if path is None:
+        raise ValueError(f"{env.env_id}: the door cannot be reached")
+    return path
 
 
 def best_paths(env_id: str, agents=PATH_AGENTS) -> dict:

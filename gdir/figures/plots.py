@@ -15,63 +15,55 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from gdir import envs, registry
 from gdir import experiments as ex
 from gdir.frame import agent_order
 
 # --- names and colours ------------------------------------------------------------------------
 
-AGENT_LABELS = dict((a, label) for label, a in ex.AGENT_ROWS) | {
-    "ppo-discrete": "PPO (discrete)",
-    "ppo-continuous": "PPO (continuous)",
-}
-_BASE_COLORS = {
-    "random": "#7f7f7f",
-    "td-train": "#bcbd22",
-    "td-test": "#17becf",
-    "q-train": "#8c564b",
-    "q-test": "#e377c2",
-    "go-explore": "#9467bd",
-    "go-explore-count": "#1f77b4",
-    "explore-count": "#d62728",
-}
-#: One hue per agent family; a GDIR agent and its twin share it (GDIR solid, the twin dashed).
-AGENT_COLORS = {a: _BASE_COLORS[a.removesuffix("-gdir")] for _, a in ex.AGENT_ROWS} | {
-    "ppo-discrete": "#2ca02c",
-    "ppo-continuous": "#98df8a",
-}
 BFS_COLOR = "#2ca02c"
 
 
+def __getattr__(name: str):
+    # Derived from the registry on each access (labels and colours are fields of the agent specs).
+    if name == "AGENT_LABELS":
+        return {a.name: a.short_label or a.label for a in registry.agents() if a.pattern is None}
+    if name == "AGENT_COLORS":
+        return {a.name: a.colour for a in registry.agents() if a.pattern is None}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def agent_label(agent: str) -> str:
-    if agent in AGENT_LABELS:
-        return AGENT_LABELS[agent]
-    r = ex.Cell("walled-maze-10", agent, False).random_range
-    return f"Explore-Count random [-{r},0]" if r is not None else agent
+    """The agent's legend label (:attr:`gdir.registry.AgentSpec.short_label` or its label)."""
+    return registry.agent_label(agent, short=True)
+
+
+def agent_colour(agent: str) -> str:
+    """The agent's colour (:attr:`gdir.registry.AgentSpec.colour`); a GDIR agent shares its twin's."""
+    return registry.agent(agent).colour
 
 
 def env_label(env: str) -> str:
     """The paper's name of an env id: ``Walled Maze 100x100``, ``Cart Pole 50R``, ``Nim 11``."""
-    from gdir.frame import env_fields
-
-    f = env_fields(env)
-    fam, n = f["env_family"], f["size"]
-    inst = "" if f["instance"] == 1 else f" (instance {f['instance']})"
-    if fam.endswith("maze"):
-        name = f"{fam.split('-')[0].capitalize()} Maze {n}x{n}"
-    elif fam == "hanoi":
-        name = f"Towers of Hanoi {n}"
-    elif fam == "nim":
-        name = f"Nim {f['env_base'].removeprefix('nim-')}"
-    elif fam == "cartpole":
-        name = f"Cart Pole {n}{'R' if f['repeated'] else ''}"
-    else:
-        name = "Mountain Car" + (" (repeated actions)" if f["repeated"] else "")
-    return name + inst
+    return envs.env_label(env)
 
 
 def agent_linestyle(agent: str) -> str:
     """Solid for GDIR agents and agents without a GDIR twin, dashed for the twins without GDIR."""
-    return "--" if f"{agent}-gdir" in AGENT_COLORS else "-"
+    return "--" if agent in {b for _, b in registry.gdir_twins()} else "-"
+
+
+def _replay_agents() -> list[str]:
+    """The agents with hippocampal replay (the Go-Explore variants of Table 5)."""
+    return [a.name for a in registry.agents() if a.replay and a.pattern is None]
+
+
+def _tables(numbers) -> str:
+    """``Tables 8-10`` of consecutive table numbers (``Tables 8, 12`` otherwise)."""
+    numbers = sorted(numbers)
+    if numbers == list(range(numbers[0], numbers[-1] + 1)) and len(numbers) > 1:
+        return f"Tables {numbers[0]}-{numbers[-1]}"
+    return ("Tables " if len(numbers) > 1 else "Table ") + ", ".join(map(str, numbers))
 
 
 def _plain_log(ax, axis: str = "y") -> None:
@@ -100,14 +92,17 @@ def _legend_below(fig: Figure, handles, ncol: int = 6) -> None:
 
 def _agent_handles(agents) -> list[Line2D]:
     return [
-        Line2D([], [], color=AGENT_COLORS.get(a, "k"), ls=agent_linestyle(a), marker=".", label=agent_label(a))
-        for a in agents
+        Line2D([], [], color=agent_colour(a), ls=agent_linestyle(a), marker=".", label=agent_label(a)) for a in agents
     ]
 
 
 # --- 1. mazes and paths -----------------------------------------------------------------------
 
-PATH_COLORS = {"explore-count": "#d62728", "explore-count-gdir": "#ff7f0e", "go-explore-count-gdir": "#1f77b4"}
+
+def path_colour(agent: str) -> str:
+    """An agent's colour in the maze paths, where twins are drawn side by side: its accent, if any."""
+    spec = registry.agent(agent)
+    return spec.accent or spec.colour
 
 
 def maze_paths(env, paths: dict) -> Figure:
@@ -130,7 +125,7 @@ def maze_paths(env, paths: dict) -> Figure:
             label = f"{agent_label(agent)}: {entry['steps']} steps (run {entry['best_run']})"
         else:
             label = f"{agent_label(agent)}: never solved in {len(entry['runs'])} runs"
-        panels.append((agent, label, entry["nodes"], PATH_COLORS.get(agent, AGENT_COLORS.get(agent, "k"))))
+        panels.append((agent, label, entry["nodes"], path_colour(agent)))
     fig = Figure(figsize=(3.6 * len(panels), 5.0), layout="constrained")
     axes = fig.subplots(1, len(panels), squeeze=False)[0]
     lw = 2.4 if n <= 20 else 0.9
@@ -160,7 +155,8 @@ def maze_paths(env, paths: dict) -> Figure:
         Line2D([], [], marker="o", ms=8, color="black", mfc="gold", ls="none", label="start (0, 0)"),
         Line2D([], [], marker="s", ms=8, color="black", mfc="tab:red", ls="none", label=f"door ({n - 1}, {n - 1})"),
     ]
-    tables = {"unwalled": "Tables 8-10", "walled": "Tables 14-16"}[env.kind]
+    family = envs.env_family(env.env_id)
+    tables = _tables(t for t, (e, replay) in ex.AGENT_TABLES.items() if replay and envs.env_family(e) == family)
     fig.suptitle(
         f"{env_label(env.env_id)}: shortest path and each agent's best solving path of 100 runs ({tables}, with replay)"
     )
@@ -191,7 +187,7 @@ def _run_panels(runs: pd.DataFrame, envs, value: str, ylabel: str, title: str, l
             ax.plot(
                 cell["run"].to_numpy(),
                 y,
-                color=AGENT_COLORS.get(agent, "k"),
+                color=agent_colour(agent),
                 ls=agent_linestyle(agent),
                 marker="." if value == "steps" else None,
                 ms=3,
@@ -230,7 +226,7 @@ def cumulative_solves(runs: pd.DataFrame, envs, title: str) -> Figure:
 
 # --- 4. the random-range ablation (Table 4) ------------------------------------------------------
 
-ABLATION_ENV = "walled-maze-100"
+ABLATION_ENV = ex.ABLATION_ENV
 _ABLATION_PANELS = (
     ("solve_rate", "solve rate (%)", 100.0),
     ("first_solve_run_budget", "first solve run", 1.0),
@@ -250,9 +246,11 @@ def random_range_ablation(frame: pd.DataFrame, env: str = ABLATION_ENV) -> Figur
     f = frame[(frame["env"] == env) & frame["replay"]]
     rnd = f[f["random_range"].notna()]
     ranges = sorted(int(r) for r in rnd["random_range"].unique())
+    zero = registry.agent(ex.random_range_agents()[0]).base  # the agent the random range varies
+    manhattan = next(g for g, twin in registry.gdir_twins() if twin == zero)
     refs = {
-        "Manhattan GDIR (Explore-Count GDIR)": (f[f["agent"] == "explore-count-gdir"], "#ff7f0e", "-"),
-        "zero intrinsic (Explore-Count)": (f[f["agent"] == "explore-count"], "#555555", "--"),
+        f"Manhattan GDIR ({agent_label(manhattan)})": (f[f["agent"] == manhattan], path_colour(manhattan), "-"),
+        f"zero intrinsic ({agent_label(zero)})": (f[f["agent"] == zero], "#555555", "--"),
     }
     fig, axes = _grid(len(_ABLATION_PANELS), 4, size=(3.4, 3.2))
     rng = np.random.default_rng(0)
@@ -306,7 +304,7 @@ def replay_paired(frame: pd.DataFrame, env: str = ABLATION_ENV) -> Figure:
     (trial 0).  First solve run and memory are not drawn: replay starts after the first solve,
     so they are identical by construction (the caption says so).
     """
-    f = frame[(frame["env"] == env) & (frame["trial"] == 0) & frame["agent"].isin(ex.GO_EXPLORE_AGENTS)]
+    f = frame[(frame["env"] == env) & (frame["trial"] == 0) & frame["agent"].isin(_replay_agents())]
     present = set(f["agent"].astype(str))
     agents = [a for a in agent_order(present) if a in present]
     fig, axes = _grid(len(_REPLAY_PANELS), 4, size=(3.2, 3.4))
@@ -319,7 +317,7 @@ def replay_paired(frame: pd.DataFrame, env: str = ABLATION_ENV) -> Figure:
             ax.plot(
                 [0, 1],
                 y,
-                color=AGENT_COLORS[agent],
+                color=agent_colour(agent),
                 marker="o",
                 ms=5,
                 lw=1.4,
@@ -411,7 +409,7 @@ def robustness_groups(frame: pd.DataFrame) -> pd.DataFrame:
     instance > 1); random-range and PPO cells left out."""
     f = frame[frame["random_range"].isna() & ~frame["agent"].isin(ex.PPO_AGENTS)]
     # the replay of the paper's tables: Go-Explore variants with replay, tabular agents without
-    f = f[f["replay"] == f["agent"].isin(ex.GO_EXPLORE_AGENTS)]
+    f = f[f["replay"] == f["agent"].isin(_replay_agents())]
     # every agent of an environment that has varied cells (a seed-invariant cell shows its trial 0)
     varied = f[(f["trial"] > 0) | (f["instance"] > 1)][["env_base"]].drop_duplicates()
     f = f.merge(varied, on="env_base")
@@ -422,7 +420,7 @@ def robustness_groups(frame: pd.DataFrame) -> pd.DataFrame:
 
 def published_first_solve(published: dict, env: str, agent: str) -> float | None:
     """The paper's first solve run of (env, agent) in its replay table (None if not printed)."""
-    label = AGENT_LABELS.get(agent)
+    label = registry.agent_label(agent)
     for t, (e, replay) in ex.AGENT_TABLES.items():
         if e == env and replay:
             v = published.get((t, label, "First Solve Run"))
@@ -490,10 +488,10 @@ def beyond_sizes(frame: pd.DataFrame, shortest: dict[str, int] | None = None) ->
 
     ``shortest``: BFS shortest-path length per env id (:func:`gdir.figures.paths.shortest_path`),
     drawn as the reference of the min-steps panels."""
-    from gdir.figures.grid import SIZE_AGENTS, SIZE_KINDS, SIZES
+    from gdir.figures.grid import SIZE_AGENTS, SIZE_FAMILIES, SIZES
 
     f = frame[
-        frame["env_family"].isin([f"{k}-maze" for k in SIZE_KINDS])
+        frame["env_family"].isin(SIZE_FAMILIES)
         & frame["agent"].isin(SIZE_AGENTS)
         & frame["replay"]
         & (frame["trial"] == 0)
@@ -501,29 +499,29 @@ def beyond_sizes(frame: pd.DataFrame, shortest: dict[str, int] | None = None) ->
         & frame["size"].isin(SIZES)
     ]
     fig = Figure(figsize=(12, 7), layout="constrained")
-    axes = fig.subplots(len(SIZE_KINDS), len(_SIZE_PANELS), squeeze=False)
-    for row, kind in enumerate(SIZE_KINDS):
+    axes = fig.subplots(len(SIZE_FAMILIES), len(_SIZE_PANELS), squeeze=False)
+    for row, family in enumerate(SIZE_FAMILIES):
         for colno, (col, ylabel) in enumerate(_SIZE_PANELS):
             ax = axes[row][colno]
             for agent in SIZE_AGENTS:
-                d = f[(f["env_family"] == f"{kind}-maze") & (f["agent"] == agent)].sort_values("size")
+                d = f[(f["env_family"] == family) & (f["agent"] == agent)].sort_values("size")
                 if d.empty:
                     continue
                 ax.plot(
                     d["size"].to_numpy(int),
                     d[col].to_numpy(float),
-                    color=AGENT_COLORS[agent],
+                    color=agent_colour(agent),
                     marker="o",
                     ms=4,
                     ls=agent_linestyle(agent),
                     label=agent_label(agent),
-                    gid=f"{kind}:{agent}",
+                    gid=f"{family}:{agent}",
                 )
-            sizes = [n for n in SIZES if f"{kind}-maze-{n}" in (shortest or {})]
+            sizes = [n for n in SIZES if ex.size_env(family, n) in (shortest or {})]
             if col == "steps_min" and sizes:
                 ax.plot(
                     sizes,
-                    [shortest[f"{kind}-maze-{n}"] for n in sizes],
+                    [shortest[ex.size_env(family, n)] for n in sizes],
                     color="k",
                     lw=1.0,
                     ls=":",
@@ -532,7 +530,7 @@ def beyond_sizes(frame: pd.DataFrame, shortest: dict[str, int] | None = None) ->
                 )
             ax.set_xlabel("maze size N (N x N)")
             ax.set_ylabel(ylabel)
-            ax.set_title(f"{kind.capitalize()} Maze", fontsize="medium")
+            ax.set_title(registry.env_family(family).label, fontsize="medium")
             _plain_log(ax)
             if col == "first_solve_run_budget":
                 ax.set_ylim(0.8, 130)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from gdir import experiments as ex
+from gdir.envs import env_title
 from gdir.results import load_results
 from gdir.tables.data import TableData
 from gdir.tables.format import MISSING, bold_best, fmt_int, fmt_steps
@@ -13,27 +14,11 @@ AGENT_SUBHEAD = ("Solve Rate", "Run", "Memory size", "Avg", "Min", "Max")
 #: The bolding direction of each column: solve rate higher is better, the rest lower.
 AGENT_BETTER = (True, False, False, False, False, False)
 
-ENV_TITLES = {
-    "unwalled-maze-10": "Unwalled Maze 10x10",
-    "unwalled-maze-20": "Unwalled Maze 20x20",
-    "unwalled-maze-100": "Unwalled Maze 100x100",
-    "walled-maze-10": "Walled Maze 10x10",
-    "walled-maze-20": "Walled Maze 20x20",
-    "walled-maze-100": "Walled Maze 100x100",
-    "hanoi-3": "Towers of Hanoi with 3 disks",
-    "hanoi-7": "Towers of Hanoi with 7 disks",
-    "nim-11": "Nim with 11 matches",
-    "nim-21": "Nim with 21 matches",
-    "nim-1001": "Nim with 1001 matches",
-    "cartpole-50": "Cart Pole with 50 timesteps (binary reward)",
-    "cartpole-50r": "Cart Pole with 50 timesteps and repeated states (binary reward)",
-    "cartpole-100": "Cart Pole with 100 timesteps (binary reward)",
-    "cartpole-100r": "Cart Pole with 100 timesteps and repeated states (binary reward)",
-    "cartpole-175": "Cart Pole with 175 timesteps (binary reward)",
-    "cartpole-175r": "Cart Pole with 175 timesteps and repeated states (binary reward)",
-    "mountaincar": "Mountain Car (binary reward)",
-    "mountaincar-repeat": "Mountain Car with 10 repeated actions (binary reward)",
-}
+
+def __getattr__(name: str):
+    if name == "ENV_TITLES":  # the captions' environment names, from the registry
+        return {env: env_title(env) for env, _ in ex.AGENT_TABLES.values()}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def agent_values(result: dict | None) -> list[str]:
@@ -63,7 +48,7 @@ def agent_table(number: int, root) -> TableData:
     res = results_of([c for _, c in rows_cells], root)
     rows = [(label, agent_values(res.get(c.id))) for label, c in rows_cells]
     env, replay = ex.AGENT_TABLES[number]
-    caption = f"Performance results for {ENV_TITLES[env]}" + ("" if replay else " (Without Hippocampal Replay)")
+    caption = f"Performance results for {env_title(env)}" + ("" if replay else " (Without Hippocampal Replay)")
     return TableData(
         number,
         caption,

@@ -40,8 +40,8 @@ GRID_GROUPS = {
     3: [("Cart Pole", 6), ("Mountain Car", 2)],
 }
 GRID_GROUPS[2] = GRID_GROUPS[1]
-#: Table 3's PPO rows: (label, agent) -> the Table 36/39 row of each column.
-PPO_GRID_ROWS = (("PPO (Discretized State)", "ppo-discrete"), ("PPO (Continuous State)", "ppo-continuous"))
+#: Table 3's PPO rows: (label, agent) -> the Table 36/39 row of each column (the registry's labels).
+PPO_GRID_ROWS = ex.TABLE3_PPO_ROWS
 
 
 def summary_grid(number: int, root) -> TableData:
@@ -55,7 +55,7 @@ def summary_grid(number: int, root) -> TableData:
             vals = []
             for name, t in GRID_COLUMNS[3]:
                 env = ex.ppo_env(ex.AGENT_TABLES[t][0])
-                ppo_no = 36 if env.startswith("cartpole") else 39
+                ppo_no = ex.ppo_table_of(env)
                 ppo = ppo_table(ppo_no, root)
                 row = next(lab for lab, e, a in ex.PPO_TABLES[ppo_no] if e == env and a == agent)
                 vals.append(ppo.cell(row, "Average"))

@@ -1,14 +1,13 @@
 """Rendering a :class:`~gdir.tables.data.TableData` as LaTeX (booktabs) or Markdown through the
 jinja2 templates in ``templates/`` (``grid`` for every numeric table, ``spec`` for Tables 6, 7),
-and writing files atomically.
+and (re-exported from :mod:`gdir.results`) the atomic file writer.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
+from gdir.results import write_text_atomic  # noqa: F401  (re-exported: the one atomic writer)
 from gdir.tables.data import TableData
 from gdir.tables.format import md_escape, tex_escape
 from gdir.tables.spec import spec_tex
@@ -45,16 +44,3 @@ def render(data: TableData, fmt: str) -> str:
         for ri, (label, values) in enumerate(data.rows)
     ]
     return template.render(t=data, cells=cells)
-
-
-def write_text_atomic(path, text: str) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -70,13 +70,12 @@ SPEC_FIELDS = (
 
 def spec_table(number: int) -> TableData:
     """Tables 6 and 7 from the environments' own metadata, with each maze drawn from its grid."""
-    from gdir.envs import make_env
+    from gdir import experiments as ex
+    from gdir.envs import env_info, make_env
 
-    env_ids = (
-        ("unwalled-maze-10", "walled-maze-10", "hanoi-3", "nim-11") if number == 6 else ("cartpole-50", "mountaincar")
-    )
+    env_ids = ex.SPEC_TABLES[number]
     envs = [make_env(e) for e in env_ids]
-    infos = [e.info() for e in envs]
+    infos = [env_info(e) for e in env_ids]
     rows = [(label, [getattr(i, attr) for i in infos]) for label, attr in SPEC_FIELDS]
     notes = []
     drawings = []

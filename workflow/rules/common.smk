@@ -8,6 +8,10 @@ from gdir import experiments as ex
 from gdir.fidelity import Fidelity
 
 FIDELITY = Fidelity.parse(config["fidelity"]).name
+#: Env ids beyond the paper (config `extra_envs`): any registered family, a plugin's included
+#: (entry-point group gdir.envs).  Looked up now, so that a typo stops the workflow with the
+#: closest valid names.
+EXTRA_ENVS = [ex.extra_env(e) for e in config.get("extra_envs", [])]
 RUNS = config["runs"]
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
 TAG = "" if DEFAULT else f"-{FIDELITY.replace(':', '_').replace(',', '+')}-r{RUNS}"
@@ -140,9 +144,17 @@ RENDERER = sorted(str(p) for p in [*Path("gdir/tables").glob("*.py"), *Path("gdi
 def table_inputs(wildcards):
     n = int(wildcards.nn)
     files = RENDERER + [result_file(c) for c in ex.table_cells(n) if wanted(c)]
-    if n in (6, 7):
-        files += ["gdir/envs/maze.py", "gdir/envs/hanoi.py", "gdir/envs/nim.py", "gdir/envs/classic.py"]
+    if n in ex.SPEC_TABLES:  # the environments' own metadata: their modules (from the registry)
+        files += spec_modules(n)
     return files
+
+
+def spec_modules(n):
+    """The modules of the environment families whose specifications Table n lists."""
+    from gdir.envs import env_family
+
+    families = [env_family(e) for e in ex.SPEC_TABLES[n]]
+    return sorted({m for f in families for m in (*f.modules, f.grammar_module)})
 
 
 def table_files():

@@ -24,5 +24,10 @@ properties:
     maximum: 1000
   compute_ppo:
     type: boolean
+  extra_envs:
+    type: array
+    items: {type: string, pattern: "^[a-z0-9]+(-[a-z0-9]+)*$"}
+    uniqueItems: true
+    default: []
 required: [tables, runs, fidelity, robustness_seeds, robustness_instances, compute_ppo]
 additionalProperties: false
