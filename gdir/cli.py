@@ -184,14 +184,20 @@ def cmd_seed_dependence(args) -> int:
     """Which base cells of the robustness grid draw random numbers (from their trial-0 results)."""
     import csv
     import io
+    import os
 
     from gdir import experiments as ex
     from gdir.results import load_result, result_path
     from gdir.tables import write_text_atomic
 
+    planned = {}  # cell -> "true"/"false": the verdicts a workflow planned the grid from
+    if args.planned and os.path.exists(args.planned):
+        with open(args.planned, newline="") as fh:
+            planned = {r["cell"]: r["seed_invariant"] for r in csv.DictReader(fh)}
     buf = io.StringIO()
     out = csv.writer(buf, lineterminator="\n")
     out.writerow(["cell", "runs", "draws", "seed_invariant"])
+    unplanned = []
     for cell in ex.robustness_base_cells():
         path = result_path(args.results, cell.id)
         doc = load_result(path, cell.id)  # a broken file: main() prints its one line
@@ -201,7 +207,14 @@ def cmd_seed_dependence(args) -> int:
             return _fail(f"{path}: {exc}")
         draws = sum(r["draws"] for r in doc["runs_detail"])
         out.writerow([cell.id, len(doc["runs_detail"]), draws, "true" if invariant else "false"])
+        if not invariant and planned.get(cell.id) == "true":
+            unplanned.append(cell.id)
     write_text_atomic(args.out, buf.getvalue())
+    if unplanned:
+        return _fail(
+            f"{len(unplanned)} cell(s) planned seed-invariant draw random numbers now ({', '.join(unplanned[:3])}):"
+            " their seeds were not planned; run the command again"
+        )
     return 0
 
 
@@ -283,6 +296,9 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("seed-dependence", help="which robustness base cells draw random numbers (CSV)")
     p.add_argument("--results", default="results")
     p.add_argument("--out", default="paper_tables/seed_dependence.csv")
+    p.add_argument(
+        "--planned", help="verdicts the grid was planned from (CSV cell,seed_invariant): fail if one was wrong"
+    )
     p.set_defaults(func=cmd_seed_dependence)
 
     p = sub.add_parser("robustness", help="seed and instance robustness of the paper's cells (rliable)")

@@ -2,14 +2,16 @@
 uninterrupted run (provenance aside) and leave no partial or temporary file; SIGINT stops cleanly
 and the rerun completes.  Each test runs a slice of the grid in a scratch copy of the workflow.
 
-The fast suite runs a slice of a dozen fast cells; `-m slow` adds a few dozen cells and a kill at
-several points of the run.
+The fast suite runs a slice of a dozen fast cells (one job each: result files as targets) and two
+tables whose cells travel in shards (a killed shard keeps the cells it finished, the rerun plans
+exactly the others); `-m slow` adds a few dozen cells and a kill at several points of the run.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -136,6 +138,53 @@ def test_sigint_stops_cleanly_and_the_rerun_completes(tmp_path):
     assert not list((cwd / "results").rglob(".*.tmp"))
     _rerun(cwd, SMALL)  # no unlock needed: Snakemake released its lock
     _assert_complete_and_identical(cwd, SMALL)
+
+
+#: Two tables whose cells (Towers of Hanoi 7, Nim 21: 0.1-0.5 s each) travel in shards.
+TABLES = ["paper_tables/table_26.md", "paper_tables/table_28.md"]
+SHARDED = [c.id for t in (26, 28) for c in ex.table_cells(t)]
+
+
+def _planned_shard_cells(cwd: Path, text: str) -> list[str]:
+    cells = []
+    for name in set(re.findall(r"wildcards: shard=(\S+)", text)):
+        lines = (cwd / "logs" / "shards" / name / "cells").read_text().splitlines()
+        cells += [line for line in lines if not line.startswith("#")]
+    return cells
+
+
+def test_sigkill_of_shards_keeps_their_finished_cells_and_the_rerun_computes_only_the_rest(tmp_path):
+    cwd = _scratch(tmp_path, SHARDED)
+    log = open(cwd / "snakemake-run.log", "ab")  # noqa: SIM115
+    proc = subprocess.Popen(
+        [SNAKEMAKE, *TABLES, "--cores", "2"],
+        cwd=cwd,
+        env=_env(cwd),
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+    _interrupt_after(proc, cwd, SHARDED, 3, signal.SIGKILL)
+    log.close()
+    done = _done(cwd, SHARDED)
+    assert 3 <= len(done) < len(SHARDED), "the kill came after the last cell"
+    unlock = _snakemake(cwd, "--unlock")
+    assert unlock.returncode == 0, unlock.stdout + unlock.stderr
+    plan = _snakemake(cwd, "-n", *TABLES, "--cores", "2")
+    assert plan.returncode == 0, plan.stdout + plan.stderr
+    replanned = _planned_shard_cells(cwd, plan.stdout)
+    assert sorted(replanned) == sorted(set(SHARDED) - set(done))  # the finished cells stay, each other once
+    assert "wildcards: cell=" not in plan.stdout
+    out = _snakemake(cwd, *TABLES, "--cores", "2")
+    assert out.returncode == 0, out.stdout + out.stderr
+    for c in SHARDED:
+        fresh = json.loads((cwd / "results" / f"{c}.json").read_text())
+        cached = json.loads((ROOT / "results" / f"{c}.json").read_text())
+        assert {k: fresh[k] for k in COMPARED} == {k: cached[k] for k in COMPARED}, c
+    assert [p for p in (cwd / "results").rglob("*") if p.is_file() and p.suffix != ".json"] == []
+    for table in TABLES:
+        assert (cwd / table).read_text() == (ROOT / table).read_text()
+    assert "Nothing to be done" in _snakemake(cwd, "-n", *TABLES).stdout
 
 
 @pytest.mark.slow

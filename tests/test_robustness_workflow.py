@@ -1,8 +1,11 @@
-"""The robustness target plans from the seed-dependence checkpoint: extra seeds only for the
-cells that draw random numbers, instances only for the environments that have them."""
+"""The robustness target is planned in one pass from the trial-0 results present (no checkpoint):
+extra seeds only for the cells that draw random numbers, instances only for the environments
+that have them, every cell in exactly one shard; a verdict that changes when its trial 0 is
+recomputed stops the run instead of leaving seeds out."""
 
 from __future__ import annotations
 
+import json
 import re
 import shutil
 import subprocess
@@ -33,37 +36,124 @@ def _copy(dst: Path) -> None:
         shutil.copy2(src, out)
 
 
-def _plan(cwd: Path, *args: str) -> dict[str, int]:
-    env = {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
+def _env(cwd: Path) -> dict[str, str]:
+    return {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
+
+
+def _dry_run(cwd: Path, *args: str) -> str:
     proc = subprocess.run(
-        [SNAKEMAKE, "-n", "-c1", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600, check=False
+        [SNAKEMAKE, "-n", "-c1", *args],
+        cwd=cwd,
+        env=_env(cwd),
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+def _counts(text: str) -> dict[str, int]:
     counts = {}
-    for m in re.finditer(r"^(\w+)\s+(\d+)$", proc.stdout, re.M):
+    for m in re.finditer(r"^(\w+)\s+(\d+)$", text, re.M):
         counts.setdefault(m.group(1), int(m.group(2)))
     return counts
 
 
-def test_robustness_plans_seeds_of_seed_dependent_cells_and_instances(tmp_path):
+def _shard_cells(cwd: Path, text: str) -> list[str]:
+    cells = []
+    for name in sorted(set(re.findall(r"wildcards: shard=(\S+)", text))):
+        lines = (cwd / "logs" / "shards" / name / "cells").read_text().splitlines()
+        cells += [line for line in lines if not line.startswith("#")]
+    return cells
+
+
+def _stale(cwd: Path, cells) -> set[str]:
+    from gdir.cell import code_hash
+
+    return {
+        c.id
+        for c in cells
+        if json.loads((cwd / "results" / f"{c.id}.json").read_text())["provenance"].get("code_hash")
+        != code_hash(c, cwd)
+    }
+
+
+def test_robustness_plans_seeds_of_seed_dependent_cells_and_instances_in_one_pass(tmp_path):
     require_file(SNAKEMAKE, "the snakemake executable")
     _copy(tmp_path)
-    # Checkpoint first (it reads the trial-0 results), then the grid it implies.
-    subprocess.run(
-        [SNAKEMAKE, "-c1", "paper_tables/seed_dependence.csv"],
-        cwd=tmp_path,
-        env={"PYTHONPATH": str(tmp_path), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin",
-             "HOME": str(tmp_path)},
-        capture_output=True,
-        check=True,
-        timeout=600,
-    )
-    verdicts = (tmp_path / "paper_tables" / "seed_dependence.csv").read_text().splitlines()
-    assert verdicts[0] == "cell,runs,draws,seed_invariant" and len(verdicts) == 1 + 245
-    dependent = sum(line.endswith(",false") for line in verdicts[1:])
-    invariant = sum(line.endswith(",true") for line in verdicts[1:])
-    assert (dependent, invariant) == (145, 100)  # every count-based agent breaks no tie at random
-    counts = _plan(tmp_path, "robustness", "--config", "robustness_seeds=2", "robustness_instances=3")
+    text = _dry_run(tmp_path, "robustness", "--config", "robustness_seeds=2", "robustness_instances=3")
+    # The verdicts it planned from, one per base cell, from the trial-0 results.
+    verdicts = (tmp_path / "logs" / "robustness" / "planned-seed-dependence.csv").read_text().splitlines()
+    assert verdicts[0] == "cell,seed_invariant" and len(verdicts) == 1 + 245
+    dependent = {line.split(",")[0] for line in verdicts[1:] if line.endswith(",false")}
+    assert (len(dependent), 245 - len(dependent)) == (145, 100)  # every count-based agent breaks no tie at random
+    for cell in ex.robustness_base_cells():
+        doc = json.loads((tmp_path / "results" / f"{cell.id}.json").read_text())
+        assert (cell.id in dependent) == any(r["draws"] for r in doc["runs_detail"]), cell.id
+
+    counts = _counts(text)
     with_instances = 3 * 17 + 8 * 11  # unwalled mazes 10, 20, 100 and the eight classic envs
-    assert counts["cell"] == 2 * dependent + 3 * with_instances
-    assert counts["robustness"] == 1 and "ppo_set" not in counts
+    planned = _shard_cells(tmp_path, text)
+    assert len(planned) == len(set(planned))  # no cell twice
+    grid = ex.robustness_cells(lambda c: c.id in dependent, 2, 3)
+    assert len(grid) == 2 * len(dependent) + 3 * with_instances
+    # The grid, and the base cells whose results other code made (recomputed first).
+    assert set(planned) == {c.id for c in grid} | _stale(tmp_path, ex.robustness_base_cells())
+    assert "cell" not in counts and "ppo_set" not in counts  # no job per cell
+    assert counts["shard"] <= 60
+    assert counts["robustness"] == 1 and counts["seed_dependence"] == 1
+    assert not (tmp_path / "paper_tables" / "seed_dependence.csv").exists()  # a rule's output, not a checkpoint's
+
+
+def test_a_verdict_that_changes_when_trial_0_is_recomputed_stops_the_run(tmp_path):
+    """A cell planned seed-invariant whose recomputed trial 0 draws random numbers had its seeds
+    left out of the plan: `gdir seed-dependence --planned` fails and names it."""
+    _copy(tmp_path)
+    cid = next(c.id for c in ex.robustness_base_cells() if c.agent == "random")
+    planned = tmp_path / "planned.csv"
+    planned.write_text(f"cell,seed_invariant\n{cid},true\n")
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gdir.cli",
+            "seed-dependence",
+            "--results",
+            "results",
+            "--out",
+            "v.csv",
+            "--planned",
+            str(planned),
+        ],
+        cwd=tmp_path,
+        env=_env(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 2, out.stderr
+    assert cid in out.stderr and "seeds were not planned; run the command again" in out.stderr
+    assert (tmp_path / "v.csv").read_text().count("\n") == 1 + 245  # the verdicts are written all the same
+    planned.write_text(f"cell,seed_invariant\n{cid},false\n")
+    ok = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gdir.cli",
+            "seed-dependence",
+            "--results",
+            "results",
+            "--out",
+            "v.csv",
+            "--planned",
+            str(planned),
+        ],
+        cwd=tmp_path,
+        env=_env(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert ok.returncode == 0, ok.stderr

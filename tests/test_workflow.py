@@ -1,5 +1,7 @@
 """The Snakemake DAG: the default profile is read; cells are stale by content (code hash), not
-by modification time; PPO sets cannot be forced; one table plans only its cells.
+by modification time; PPO sets cannot be forced; one table plans only its cells.  Cells a table
+needs are planned in shards (rule `shard`, tests/test_shards.py), a result file named as a
+target as a job of rule `cell`: the planned cells are both.
 
 Every planning test sets file times explicitly (os.utime) instead of inheriting them from the
 checkout: sources newer than results is the worst case for a workflow that compares times.
@@ -74,8 +76,17 @@ def _counts(text: str) -> dict[str, int]:
     return counts
 
 
-def _planned_cells(text: str) -> set[str]:
-    return set(re.findall(r"wildcards: cell=(\S+)", text))
+def _planned_cells(text: str, cwd: Path | None = None) -> set[str]:
+    """Cells of the planned `cell` jobs and of the planned shards (their cells files in ``cwd``)."""
+    cells = set(re.findall(r"wildcards: cell=(\S+)", text))
+    for name in set(re.findall(r"wildcards: shard=(\S+)", text)):
+        lines = (cwd / "logs" / "shards" / name / "cells").read_text().splitlines()
+        cells |= {line for line in lines if not line.startswith("#")}
+    return cells
+
+
+def _cell_jobs(counts: dict[str, int]) -> int:
+    return counts.get("cell", 0) + counts.get("shard", 0)
 
 
 def _planned(cwd: Path, *args: str) -> dict[str, int]:
@@ -110,7 +121,7 @@ def test_sources_newer_than_results_plan_no_cell_job(project):
     os.utime(project / "gdir" / "agents" / "go_explore.py", (later, later))
     out = _dry_run(project, "all")
     assert "Using workflow specific profile profiles/default" in out  # and it says so
-    assert _counts(out).get("cell", 0) == 0
+    assert _cell_jobs(_counts(out)) == 0
 
 
 def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
@@ -125,10 +136,10 @@ def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
     go_explore |= {"explore-count-gdir"} | {f"explore-count-random-{r}" for r in (1, 5, 10, 20, 50)}
     expected = {c.id for c in ex.discrete_cells() + ex.continuous_cells() if c.agent in go_explore}
     assert len(expected) == 200
-    assert _planned_cells(out) == expected
-    assert _counts(out).get("cell") == 200
+    assert _planned_cells(out, project) == expected
+    assert _counts(out).get("cell", 0) == 0 and 0 < _counts(out)["shard"] <= 40  # in shards, not 200 jobs
     # Restored content: up to date again, whatever the file's time.
-    assert _planned(project, "all").get("cell", 0) == 0
+    assert _cell_jobs(_planned(project, "all")) == 0
 
 
 def test_editing_an_environment_module_plans_exactly_its_cells(project):
@@ -141,7 +152,7 @@ def test_editing_an_environment_module_plans_exactly_its_cells(project):
         hanoi.write_text(original)
     hanoi_cells = {c.id for c in ex.all_cells() if c.env.startswith("hanoi-")}
     assert len(hanoi_cells) == 22
-    assert _planned_cells(out) == hanoi_cells
+    assert _planned_cells(out, project) == hanoi_cells
 
 
 def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp_path):
@@ -150,7 +161,7 @@ def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp
     path = project / "results" / f"{cell}.json"
     later = time.time()
     os.utime(path, (later, later))  # a result newer than everything: still up to date
-    assert _planned(project, f"results/{cell}.json").get("cell", 0) == 0
+    assert _cell_jobs(_planned(project, f"results/{cell}.json")) == 0
     text = path.read_text()
     recorded = re.search(r'"code_hash": "([0-9a-f]{16})"', text).group(1)
     path.write_text(text.replace(recorded, "0" * 16))  # made by other code
@@ -164,7 +175,7 @@ def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp
 @pytest.mark.parametrize("force", [("--forcerun", "cell"), ("--forceall",)], ids=["forcerun-cell", "forceall"])
 def test_forcing_cells_plans_no_ppo_set(project, force):
     out = _dry_run(project, "all", *force)
-    planned = _planned_cells(out)
+    planned = _planned_cells(out, project)
     assert len(planned) == len(ex.discrete_cells() + ex.continuous_cells()) == 295
     assert not [c for c in planned if "/ppo-" in c]
     assert "ppo_set" not in _counts(out)
@@ -174,7 +185,7 @@ def test_ppo_sets_are_computed_only_when_asked(project):
     # The same force with compute_ppo=true (also written as "true") does plan the sets.
     counts = _planned(project, "paper_tables/table_39.md", "--forceall", "--config", "compute_ppo=true")
     assert counts.get("ppo_set") == 40
-    assert counts.get("cell", 0) == 0
+    assert _cell_jobs(counts) == 0
 
 
 def test_readme_force_commands_put_targets_first():
@@ -201,6 +212,6 @@ def test_one_table_plans_only_its_cells(tmp_path):
     shutil.rmtree(project / "results")
     for old in (project / "paper_tables").glob("table_27.*"):
         old.unlink()
-    planned = _planned(project, "paper_tables/table_27.md")
-    assert planned.get("cell") == 11  # the Nim 11 cells of Table 27, nothing else
-    assert planned.get("table") == 1
+    out = _dry_run(project, "paper_tables/table_27.md")
+    assert _planned_cells(out, project) == {c.id for c in ex.table_cells(27)}  # the Nim 11 cells, nothing else
+    assert _counts(out) == {"shard": 1, "table": 1, "total": 2}  # in one job

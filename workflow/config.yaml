@@ -10,6 +10,9 @@ fidelity: paper
 # instances 2..robustness_instances+1 of the unwalled mazes, Cart Pole and Mountain Car.
 robustness_seeds: 20
 robustness_instances: 20
+# Cells a target needs are computed in shards: one job (`gdir run-many`) for cells of about this
+# many CPU seconds together (README, "Regenerating"); a single result file is a job of its own.
+shard_seconds: 120
 # Compute PPO sets that are not in results/ yet (hours of CPU).  When false, Tables 3, 36 and 39
 # show the sets that have landed and '?' for the others.
 compute_ppo: false

@@ -25,7 +25,7 @@ rule quirks:
         md="paper_tables/quirks.md",
         json="paper_tables/quirks.json",
     input:
-        results=[result_file(c) for c in ex.discrete_cells() + ex.continuous_cells()],
+        results=lambda wildcards: cell_inputs(ex.discrete_cells() + ex.continuous_cells()),
         fidelity="gdir/fidelity.py",
     threads: 2
     conda:

@@ -143,7 +143,7 @@ RENDERER = sorted(str(p) for p in [*Path("gdir/tables").glob("*.py"), *Path("gdi
 
 def table_inputs(wildcards):
     n = int(wildcards.nn)
-    files = RENDERER + [result_file(c) for c in ex.table_cells(n) if wanted(c)]
+    files = RENDERER + cell_inputs([c for c in ex.table_cells(n) if wanted(c)])
     if n in ex.SPEC_TABLES:  # the environments' own metadata: their modules (from the registry)
         files += spec_modules(n)
     return files
@@ -176,13 +176,13 @@ CLEAN_RESULTS = "results-clean-r100"
 def claims_clean_files(wildcards):
     from gdir.claims import clean_cell_ids
 
-    return [f"{CLEAN_RESULTS}/{cid}.json" for cid in clean_cell_ids()]
+    return cell_inputs([ex.parse_cell(cid) for cid in clean_cell_ids()], CLEAN_RESULTS)
 
 
 def claims_paper_files(wildcards):
+    """The paper's cells and every result present under results/ (robustness trials, instances)."""
     cells = [c for c in ex.discrete_cells() + ex.continuous_cells() + ex.ppo_cells() if wanted(c)]
-    present = {str(p) for p in Path("results").glob("**/*.json")}
-    return sorted({f"results/{c.id}.json" for c in cells} | present)
+    return sorted(set(cell_inputs(cells, "results")) | set(present_inputs("results")))
 
 
 def clean_code_inputs(wildcards):
@@ -198,13 +198,218 @@ def results_root(wildcards):
     return RESULTS
 
 
-def robustness_cell_files(wildcards):
-    """Result files of the robustness grid, planned from the seed-dependence verdicts."""
-    import csv
+#: Verdicts the robustness grid was planned from: `gdir seed-dependence --planned` fails when a
+#: cell planned seed-invariant turns out seed-dependent once its trial 0 is recomputed.
+PLANNED_VERDICTS = f"logs/robustness/planned-seed-dependence{TAG}.csv"
+_VERDICTS = {}
 
-    with open(checkpoints.seed_dependence.get().output[0], newline="") as fh:
-        dependent = {r["cell"] for r in csv.DictReader(fh) if r["seed_invariant"] == "false"}
-    cells = ex.robustness_cells(
-        lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"]
-    )
-    return [result_file(c) for c in cells]
+
+def seed_dependent_base_cells():
+    """Base cells of the robustness grid whose trial 0 draws random numbers, from the trial-0
+    results present at planning time (the seed-dependence verdicts; no checkpoint).
+
+    A result of other code (stale: recomputed in this run) gives its verdict all the same;
+    `gdir seed-dependence --planned` (rule seed_dependence) checks it against the recomputed
+    result.  Without a readable result, or without recorded draws, a cell counts as
+    seed-dependent: its seeds are computed, and are redundant if it turns out invariant.
+    """
+    if "dependent" not in _VERDICTS:
+        dependent, lines = set(), ["cell,seed_invariant"]
+        for cell in ex.robustness_base_cells():
+            try:
+                invariant = ex.seed_invariant(json.loads(Path(result_file(cell)).read_bytes()))
+            except (OSError, ValueError, KeyError, TypeError):
+                invariant = False
+            if not invariant:
+                dependent.add(cell.id)
+            lines.append(f"{cell.id},{'true' if invariant else 'false'}")
+        _write_if_changed(Path(PLANNED_VERDICTS), "\n".join(lines) + "\n")
+        _VERDICTS["dependent"] = frozenset(dependent)
+    return _VERDICTS["dependent"]
+
+
+def robustness_grid():
+    """The robustness grid's cells (extra seeds and instances; not the base cells)."""
+    dependent = seed_dependent_base_cells()
+    return ex.robustness_cells(lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"])
+
+
+def seed_dependence_inputs(wildcards):
+    seed_dependent_base_cells()  # writes PLANNED_VERDICTS
+    return cell_inputs(ex.robustness_base_cells())
+
+
+def robustness_inputs(wildcards):
+    """Every cell the report reads: the base cells and the grid, missing ones through shards."""
+    return cell_inputs(ex.robustness_base_cells() + robustness_grid())
+
+
+# --- shards: many cells in one job (gdir/shards.py; rule shard in workflow/rules/cells.smk) ---
+
+#: logs/shards/<name>/: a shard's cells file (written while planning), its marker `done` (the
+#: rule's output) and its log.  A directory per shard: Snakemake caches a directory's listing
+#: when it first looks into it, and a file written later into a listed directory looks missing.
+SHARDS = "logs/shards"
+SHARD_PATTERN = r"[a-z0-9-]+\.(?:missing|stale)\.[0-9]+\.[0-9a-f]{10}"
+#: Estimated CPU seconds per shard (the grids' cells take 0.01-6 s each).
+SHARD_SECONDS = config["shard_seconds"]
+_PLANNERS = {}
+_SHARD_INFO = {}
+
+
+def _write_if_changed(path, text):
+    if path.exists() and path.read_text() == text:
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _plain_env(cid):
+    from gdir.envs import split_instance
+
+    return split_instance(cid.split("/", 1)[0])[0]
+
+
+_SIBLINGS = {}
+
+
+def _siblings(root):
+    """(plain env, agent, replay) -> result files present under ``root``: other trials and
+    instances of a cell, which cost about as much."""
+    if root not in _SIBLINGS:
+        index = {}
+        for path in sorted(Path(root).glob("**/trial-*.json")):
+            env, agent, replay = path.relative_to(root).parts[:3]
+            try:
+                key = (_plain_env(env), agent, replay)
+            except ValueError:
+                continue
+            index.setdefault(key, []).append(str(path))
+        _SIBLINGS[root] = index
+    return _SIBLINGS[root]
+
+
+def _estimate(root):
+    """CPU seconds of a cell, from provenance.cpu_seconds: its own result (stale), else another
+    trial or instance of it (here, then under results/), else a guess."""
+
+    def estimate(cid):
+        env, agent, replay, _ = cid.split("/")
+        key = (_plain_env(cid), agent, replay)
+        paths = [f"{root}/{cid}.json", *_siblings(root).get(key, [])[:3]]
+        paths += [f"results/{cid}.json", *_siblings("results").get(key, [])[:3]]
+        for path in paths:
+            seconds = recorded_provenance(path).get("cpu_seconds")
+            if isinstance(seconds, (int, float)):
+                return max(float(seconds), 0.01) * RUNS / ex.RUNS
+        return 0.5 + sum(h in cid for h in HEAVY_CELLS) + ("-100/" in cid)
+
+    return estimate
+
+
+def _status(root):
+    from gdir.shards import MISSING, STALE
+
+    def status(cid):
+        path = Path(f"{root}/{cid}.json")
+        if not path.exists():
+            return MISSING
+        return None if recorded_code_hash(path) == code_hash_of(ex.parse_cell(cid)) else STALE
+
+    return status
+
+
+def planner(root):
+    """The shard planner of a results folder (gdir.shards.Planner): readers are the 39 tables and
+    the robustness grid (results of this run's fidelity), or the claims' clean cells."""
+    from gdir.shards import Planner
+
+    if root not in _PLANNERS:
+        if root == RESULTS:
+            fidelity, runs = FIDELITY, RUNS
+            readers = {f"table-{n:02d}": {c.id for c in ex.table_cells(n) if c.family != "ppo"} for n in range(1, 40)}
+            base = {c.id for c in ex.robustness_base_cells()}
+            lazy = {"robustness": (lambda: {c.id for c in robustness_grid()}, base)}
+        elif root == CLEAN_RESULTS:
+            from gdir.claims import clean_cell_ids
+
+            fidelity, runs, readers, lazy = "clean", ex.RUNS, {"claims": set(clean_cell_ids())}, {}
+        else:
+            _PLANNERS[root] = None
+            return None
+        _PLANNERS[root] = Planner(
+            readers,
+            _status(root),
+            _estimate(root),
+            _plain_env,
+            lazy=lazy,
+            target=SHARD_SECONDS,
+            split_above=SHARD_SECONDS / 12,
+            salt=f"{root}|{fidelity}|{runs}",
+        )
+        _PLANNERS[root].fields = {"results": root, "fidelity": fidelity, "runs": runs}
+    return _PLANNERS[root]
+
+
+def cell_input(cell, root=None):
+    """What a target reads for a cell: its result file when it is current (or no shard takes
+    it: PPO sets, cells no reader names), else the marker of the shard that computes it."""
+    root = root or RESULTS
+    plan = planner(root) if cell.family != "ppo" else None
+    shard = plan.route(cell.id) if plan is not None else None
+    if shard is None:
+        return f"{root}/{cell.id}.json"
+    if shard.name not in _SHARD_INFO:
+        fields = {**plan.fields, "seconds": round(shard.seconds, 1)}
+        cells = Path(f"{SHARDS}/{shard.name}/cells")
+        # Content unique to this plan, and newer than the marker of an earlier run of the same
+        # cells (deleted since): the shard reruns (Snakemake skips an input whose checksum it
+        # has seen before, even when it is newer than the output).
+        _write_if_changed(cells, shard.cells_file(**plan.fields, planned=time.time_ns()))
+        done = Path(f"{SHARDS}/{shard.name}/done")
+        if done.exists() and done.stat().st_mtime >= cells.stat().st_mtime:
+            later = done.stat().st_mtime + 1
+            os.utime(cells, (later, later))
+        _SHARD_INFO[shard.name] = fields
+    return f"{SHARDS}/{shard.name}/done"
+
+
+def cell_inputs(cells, root=None):
+    return sorted({cell_input(c, root) for c in cells})
+
+
+def present_inputs(root):
+    """Every result file present under ``root``, a stale one through its shard."""
+    out = set()
+    for path in Path(root).glob("**/*.json"):
+        try:
+            cell = ex.parse_cell(path.relative_to(root).with_suffix("").as_posix())
+        except ValueError:
+            out.add(str(path))
+            continue
+        out.add(cell_input(cell, root))
+    return sorted(out)
+
+
+def shard_info(wildcards):
+    """results, fidelity, runs and seconds of a shard: from this run's plan, else (a cluster
+    job's Snakemake, which plans nothing) from its cells file's header."""
+    from gdir.shards import read_header
+
+    if wildcards.shard not in _SHARD_INFO:
+        _SHARD_INFO[wildcards.shard] = read_header(Path(f"{SHARDS}/{wildcards.shard}/cells").read_text())
+    return _SHARD_INFO[wildcards.shard]
+
+
+def shard_priority(wildcards):
+    """Longest first, as for cells."""
+    return min(int(float(shard_info(wildcards).get("seconds", 1)) * 10), 100000)
+
+
+def shard_runtime(wildcards):
+    """Minutes a shard may take on a cluster: three times its estimate, at least 5."""
+    import math
+
+    return max(5, math.ceil(3 * float(shard_info(wildcards).get("seconds", 60)) / 60))

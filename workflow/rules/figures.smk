@@ -12,7 +12,7 @@ rule figures:
 rule size_cells:
     # Walled and unwalled maze N = 10..100, four count-based agents: cells outside `all`'s tables.
     input:
-        [result_file(c) for c in size_cells()],
+        lambda wildcards: cell_inputs(size_cells()),
 
 
 rule maze_paths:
@@ -81,7 +81,7 @@ rule figure_ablation:
         pdf=f"{FIGURES}/ablation_random_range.pdf",
     input:
         FIGURE_CODE,
-        [result_file(c) for c in ex.table_cells(4)],
+        lambda wildcards: cell_inputs(ex.table_cells(4)),
     conda:
         "../envs/gdir.yaml"
     log:
@@ -96,7 +96,7 @@ rule figure_replay:
         pdf=f"{FIGURES}/replay_paired.pdf",
     input:
         FIGURE_CODE,
-        [result_file(c) for c in ex.table_cells(5)],
+        lambda wildcards: cell_inputs(ex.table_cells(5)),
     conda:
         "../envs/gdir.yaml"
     log:
@@ -130,7 +130,7 @@ rule figure_robustness:
         pdf=f"{FIGURES}/robustness.pdf",
     input:
         FIGURE_CODE,
-        sorted(str(p) for p in Path(RESULTS).glob("**/*.json")),
+        lambda wildcards: present_inputs(RESULTS),
     conda:
         "../envs/gdir.yaml"
     log:
@@ -146,7 +146,7 @@ rule figure_sizes:
     input:
         FIGURE_CODE,
         "gdir/figures/paths.py",
-        [result_file(c) for c in size_cells()],
+        lambda wildcards: cell_inputs(size_cells()),
     conda:
         "../envs/gdir.yaml"
     log:

@@ -38,7 +38,7 @@ def path_code_hash(wildcards):
 
 
 def run_figure_inputs(wildcards):
-    return FIGURE_CODE + [f"{RESULTS}/{c}.json" for c in run_cells(wildcards.group)]
+    return FIGURE_CODE + cell_inputs([ex.parse_cell(c) for c in run_cells(wildcards.group)])
 
 
 def table_category(wildcards):

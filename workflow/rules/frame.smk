@@ -5,7 +5,7 @@ rule cells_csv:
     output:
         "paper_tables/cells.csv",
     input:
-        results=sorted(str(p) for p in Path("results").glob("**/*.json")),
+        results=lambda wildcards: present_inputs("results"),
         code=["gdir/frame.py", "gdir/results.py"],
     conda:
         "../envs/gdir.yaml"

@@ -4,23 +4,32 @@
 #   snakemake -j2 robustness --config robustness_seeds=50 robustness_instances=50
 #
 # Which cells get extra seeds depends on data: a cell whose trial-0 runs consumed no random
-# draw cannot depend on its seed (gdir.experiments.seed_invariant).  The checkpoint writes that
-# verdict for every base cell from its trial-0 result; the grid is planned from it.
+# draw cannot depend on its seed (gdir.experiments.seed_invariant).  The grid is planned from the
+# trial-0 results present when Snakemake plans (common.smk seed_dependent_base_cells, as code
+# hashes are), so one plan holds every cell and the cells travel in shards; the seed_dependence
+# rule writes the verdicts of the recomputed trial-0 results and fails when a cell planned
+# seed-invariant turned seed-dependent (its seeds were not planned: run the command again).
+
+localrules:
+    seed_dependence,
+    robustness,
 
 
-checkpoint seed_dependence:
+rule seed_dependence:
     output:
         f"{TABLES}/seed_dependence.csv",
     input:
-        [result_file(c) for c in ex.robustness_base_cells()],
+        seed_dependence_inputs,
     params:
         results=results_root,
+        planned=PLANNED_VERDICTS,
     conda:
         "../envs/gdir.yaml"
     log:
         f"logs/seed_dependence{TAG}.log",
     shell:
-        "gdir seed-dependence --results {params.results} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
+        "gdir seed-dependence --results {params.results} --out {output} --planned {params.planned} > {log} 2>&1"
+        " || (cat {log}; exit 1)"
 
 
 rule robustness:
@@ -29,7 +38,7 @@ rule robustness:
         tex=f"{TABLES}/robustness.tex",
         json=f"{TABLES}/robustness.json",
     input:
-        cells=robustness_cell_files,
+        cells=robustness_inputs,
         verdicts=f"{TABLES}/seed_dependence.csv",
         code="gdir/robustness.py",
     params:

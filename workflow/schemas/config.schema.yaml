@@ -29,5 +29,8 @@ properties:
     items: {type: string, pattern: "^[a-z0-9]+(-[a-z0-9]+)*$"}
     uniqueItems: true
     default: []
-required: [tables, runs, fidelity, robustness_seeds, robustness_instances, compute_ppo]
+  shard_seconds:
+    type: number
+    exclusiveMinimum: 0
+required: [tables, runs, fidelity, robustness_seeds, robustness_instances, compute_ppo, shard_seconds]
 additionalProperties: false
