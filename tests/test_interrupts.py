@@ -172,9 +172,9 @@ def test_sigkill_of_shards_keeps_their_finished_cells_and_the_rerun_computes_onl
     assert unlock.returncode == 0, unlock.stdout + unlock.stderr
     plan = _snakemake(cwd, "-n", *TABLES, "--cores", "2")
     assert plan.returncode == 0, plan.stdout + plan.stderr
-    replanned = _planned_shard_cells(cwd, plan.stdout)
+    replanned = _planned_shard_cells(cwd, plan.stdout + plan.stderr)
     assert sorted(replanned) == sorted(set(SHARDED) - set(done))  # the finished cells stay, each other once
-    assert "wildcards: cell=" not in plan.stdout
+    assert "wildcards: cell=" not in plan.stdout + plan.stderr
     out = _snakemake(cwd, *TABLES, "--cores", "2")
     assert out.returncode == 0, out.stdout + out.stderr
     for c in SHARDED:
@@ -184,7 +184,8 @@ def test_sigkill_of_shards_keeps_their_finished_cells_and_the_rerun_computes_onl
     assert [p for p in (cwd / "results").rglob("*") if p.is_file() and p.suffix != ".json"] == []
     for table in TABLES:
         assert (cwd / table).read_text() == (ROOT / table).read_text()
-    assert "Nothing to be done" in _snakemake(cwd, "-n", *TABLES).stdout
+    again = _snakemake(cwd, "-n", *TABLES)
+    assert "Nothing to be done" in again.stdout + again.stderr
 
 
 @pytest.mark.slow

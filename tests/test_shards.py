@@ -212,3 +212,12 @@ def test_a_shard_computes_its_cells_and_a_rerun_plans_nothing(tmp_path):
     assert (cwd / "paper_tables" / "table_27.md").read_text() == (ROOT / "paper_tables" / "table_27.md").read_text()
     again = _snakemake(cwd, "-n", "paper_tables/table_27.md")
     assert "Nothing to be done" in again, again
+
+    # The same cells missing again: the same shard (by name) runs again; its earlier marker,
+    # older than the plan, does not count.
+    name = next((cwd / "logs" / "shards").iterdir()).name
+    for c in nim:
+        (cwd / "results" / f"{c.id}.json").unlink()
+    out = _snakemake(cwd, "-j2", "paper_tables/table_27.md")
+    assert f"wildcards: shard={name}" in out, out
+    assert all((cwd / "results" / f"{c.id}.json").exists() for c in nim)
