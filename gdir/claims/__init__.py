@@ -31,20 +31,46 @@ The evaluations (:func:`audit`):
 from __future__ import annotations
 
 # The claims register themselves on import, one module per part of the paper.
-from gdir.claims import abstract, results_discrete, results_continuous, ablation  # noqa: F401  isort: skip
-from gdir.claims import appendix, discussion, conclusion  # noqa: F401  isort: skip
-from gdir.claims.ablation import *  # noqa: F403
-from gdir.claims.abstract import *  # noqa: F403
-from gdir.claims.appendix import *  # noqa: F403
-from gdir.claims.audit import Audit, _across, audit, claim_cells, clean_cell_ids, needed_cells
-from gdir.claims.common import *  # noqa: F403
-from gdir.claims.conclusion import *  # noqa: F403
-from gdir.claims.discussion import *  # noqa: F403
-from gdir.claims.engine import CLAIMS, FAILS, HOLDS, NA, Claim, Comparison, Missing, Verdict, by_id, claim, claims
-from gdir.claims.names import PPO_AGENTS, TABULAR_AGENTS, is_ppo, is_random_range
+from gdir.claims import (  # isort: skip
+    abstract,
+    introduction,
+    methods,
+    experiments,
+    results_discrete,
+    results_continuous,
+    ablation,
+    discussion,
+    conclusion,
+    appendix_discrete,
+    appendix_continuous,
+)
+from gdir.claims.audit import Audit, across, audit, claim_cells, clean_cell_ids, needed_cells
+from gdir.claims.engine import (
+    AGAINST,
+    ALL,
+    EXCEPTIONS,
+    FAILS,
+    FOR,
+    HOLDS,
+    MOST,
+    NA,
+    REGISTRY,
+    SOME,
+    TIE,
+    TREND,
+    Claim,
+    Comparison,
+    Item,
+    Missing,
+    Part,
+    Registry,
+    Verdict,
+    by_id,
+    claim,
+    claims,
+    grade,
+)
 from gdir.claims.render import main, render
-from gdir.claims.results_continuous import *  # noqa: F403
-from gdir.claims.results_discrete import *  # noqa: F403
 from gdir.claims.stats import REPS, SEED, poi, probability_of_improvement_ci
 from gdir.claims.views import (
     CLEAN_ROOT,

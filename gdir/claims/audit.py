@@ -1,10 +1,11 @@
-"""The audit: every claim evaluated on the published, paper, clean, seed and instance views."""
+"""The audit: every claim evaluated on the published, paper and clean views, and across the
+seed and instance views; rliable's probability of improvement for the comparisons it names."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from gdir.claims.engine import FAILS, HOLDS, NA, Claim, Verdict
+from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, Claim, Verdict
 from gdir.claims.engine import claims as registered
 from gdir.claims.stats import REPS, probability_of_improvement_ci, score_tables, scores
 from gdir.claims.views import (
@@ -21,6 +22,39 @@ from gdir.claims.views import (
     seed_view,
 )
 
+EVALUATIONS = ("published", "paper", "clean")
+
+
+@dataclass
+class Across:
+    """A claim over the seed (or instance) views that change a cell it reads."""
+
+    counts: dict
+    """``{verdict: number of views}``."""
+    views: dict = field(default_factory=dict)
+    """``{verdict: [view labels]}``."""
+    first_failure: Verdict | None = None
+    held: bool = False
+    """Some cell it reads was held at its paper instance (PPO in an instance view)."""
+    reference: str = HOLDS
+    """The verdict on our paper-fidelity results (trial 0, instance 1)."""
+
+    @property
+    def varied(self) -> int:
+        return sum(self.counts.values())
+
+    def holding(self) -> int:
+        return self.counts.get(HOLDS, 0)
+
+    def keeping(self) -> int:
+        """Views whose verdict is the paper view's or better."""
+        return sum(n for k, n in self.counts.items() if ORDER.index(k) <= ORDER.index(self.reference))
+
+    def fragile(self) -> bool:
+        """It keeps its grade in at most half of the views that change a cell it reads (a claim
+        that fails or cannot be checked on our paper-fidelity results is not counted)."""
+        return self.reference in (HOLDS, EXCEPTIONS) and self.varied > 0 and 2 * self.keeping() <= self.varied
+
 
 @dataclass
 class Audit:
@@ -28,41 +62,58 @@ class Audit:
     published: Verdict
     paper: Verdict
     clean: Verdict
-    seeds: dict
-    instances: dict
+    lenient: dict
+    """``{evaluation: Verdict}`` of the lenient reading, where the claim has one."""
+    seeds: Across
+    instances: Across
     rliable: list
 
+    def verdict(self, evaluation: str) -> Verdict:
+        return getattr(self, evaluation)
 
-def _across(claim_: Claim, views) -> dict:
-    """Verdict counts over views, counting only views in which a cell the claim reads differs
-    from the paper view (``views``: ``[(label, View)]``)."""
-    counts = {HOLDS: 0, FAILS: 0, NA: 0}
-    failing = []
-    for label, v in views:
+
+def across(claim_: Claim, views: list[View], reference: str = HOLDS) -> Across:
+    """The claim's verdict in each view in which a cell it reads differs from the paper view."""
+    counts = {HOLDS: 0, EXCEPTIONS: 0, FAILS: 0, NA: 0}
+    labels: dict[str, list[str]] = {k: [] for k in counts}
+    first_failure, held = None, False
+    for v in views:
         v.accessed = set()
-        verdict = claim_(v)
+        verdict = claim_.evaluate(v)
         if verdict.status != NA and not (v.accessed & v.varied):
             continue  # nothing the claim reads differs from the paper view
+        held = held or bool(v.accessed & v.held)
         counts[verdict.status] += 1
-        if verdict.status == FAILS:
-            failing.append(label)
-    return {"counts": counts, "failing": failing}
+        labels[verdict.status].append(v.label)
+        if worse(verdict.status, reference) and verdict.status != NA and first_failure is None:
+            first_failure = verdict
+    return Across(counts, labels, first_failure, held, reference)
+
+
+def build_views(paper: list[dict]) -> tuple[list[View], list[View]]:
+    seeds = []
+    for k in seed_trials(paper):
+        rows, varied = seed_view(paper, k)
+        seeds.append(View(rows, f"trial {k}", frozenset(varied)))
+    inst = []
+    for j in instances(paper):
+        rows, varied, held = instance_view(paper, j)
+        inst.append(View(rows, f"draw {j}", frozenset(varied), frozenset(held)))
+    return seeds, inst
 
 
 def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims=None) -> list[Audit]:
     paper = records(load("results") if paper_frame is None else paper_frame)
     clean = records(load(CLEAN_ROOT) if clean_frame is None else clean_frame)
     pub = records(published_frame() if pub is None else pub)
-    pv, cv, pubv = View(paper_view(paper)), View(clean_view(clean, paper)), View(pub)
-    seed_views = []
-    for k in seed_trials(paper):
-        rows, varied = seed_view(paper, k)
-        seed_views.append((f"trial {k}", View(rows, f"trial {k}", frozenset(varied))))
-    inst_views = []
-    for s in instances(paper):
-        rows, varied = instance_view(paper, s)
-        inst_views.append((f"instance {s}", View(rows, f"instance {s}", frozenset(varied))))
+    base = {
+        "published": View(pub, "published"),
+        "paper": View(paper_view(paper), "paper"),
+        "clean": View(clean_view(clean, paper), "clean"),
+    }
+    seed_views, inst_views = build_views(paper)
     tables: dict[str, dict] = {}
+    cache: dict[tuple, tuple] = {}
     out = []
     for c in registered() if claims is None else claims:
         stats = []
@@ -70,26 +121,50 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
             if comp.metric not in tables:
                 tables[comp.metric] = score_tables(paper, comp.metric)
             for axis in ("seeds", "instances"):
-                sc = scores(tables[comp.metric], comp, axis)
-                if sc is None:
-                    stats.append((comp.label, axis, None))
-                    continue
-                x, y, runs, ntasks = sc
-                p, lo, hi = probability_of_improvement_ci(x, y, reps=reps)
-                stats.append((comp.label, axis, (p, lo, hi, runs, ntasks)))
-        verdicts = []
-        for v in (pubv, pv, cv):
+                key = (comp.tasks, comp.metric, comp.lower_is_better, axis)
+                if key not in cache:
+                    sc = scores(tables[comp.metric], comp, axis)
+                    if sc is None:
+                        cache[key] = None
+                    else:
+                        x, y, runs, ntasks = sc
+                        p, lo, hi = probability_of_improvement_ci(x, y, reps=reps)
+                        cache[key] = (p, lo, hi, runs, ntasks)
+                stats.append((comp.label, axis, cache[key]))
+        verdicts = {}
+        lenient = {}
+        for name, v in base.items():
             v.accessed = set()
-            verdicts.append(c(v))
-        out.append(Audit(c, *verdicts, _across(c, seed_views), _across(c, inst_views), stats))
+            verdicts[name] = c.evaluate(v)
+            if c.lenient is not None:
+                lenient[name] = c.evaluate_lenient(v)
+        out.append(
+            Audit(
+                c,
+                verdicts["published"],
+                verdicts["paper"],
+                verdicts["clean"],
+                lenient,
+                across(c, seed_views, verdicts["paper"].status),
+                across(c, inst_views, verdicts["paper"].status),
+                stats,
+            )
+        )
     return out
+
+
+def worse(a: str, b: str) -> bool:
+    """Verdict ``a`` is worse than ``b`` (not checkable ranks below fails)."""
+    return ORDER.index(a) > ORDER.index(b)
 
 
 def claim_cells(c: Claim, pub=None) -> set[tuple]:
     """The (env, agent, replay) keys a claim reads (on the published view, where all exist),
     and those of its comparisons."""
     v = View(published_frame() if pub is None else pub)
-    c(v)
+    c.evaluate(v)
+    if c.lenient is not None:
+        c.evaluate_lenient(v)
     keys = set(v.accessed)
     for comp in c.compare() if c.compare else []:
         keys |= {k for t in comp.tasks for k in t}

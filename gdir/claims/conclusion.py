@@ -2,36 +2,34 @@
 
 from __future__ import annotations
 
-from gdir.claims.common import (
-    CONTINUOUS,
-    DISCRETE,
-    EC,
-    ECG,
-    GEC,
-    GECG,
-)
-from gdir.claims.engine import (
-    Verdict,
-    _verdict,
-    claim,
-)
-from gdir.claims.views import (
-    View,
-)
+from gdir.claims.common import CONTINUOUS, COUNT_AGENTS, DISCRETE, solved_fraction
+from gdir.claims.engine import ALL, Part, check, claim
+from gdir.claims.views import View
 
 
 @claim(
     "C43",
+    section="7 Conclusion and future work",
+    paragraph="Incorporating Neural Networks for Generalization",
+    tables=(1, 3),
     quote="The proposed count-based approach is most effective for discrete state and action spaces.",
-    where="Section 7, Incorporating Neural Networks for Generalization.",
-    strict=(
-        "the count-based variants (Go-Explore-Count, Explore-Count, with and without GDIR) solve a "
-        "larger fraction of the discrete environments (Table 1) than of the continuous ones (Table 3)."
+    reading=(
+        "the count-based variants (Go-Explore-Count, Explore-Count, with and without GDIR) solve a larger fraction "
+        "of the discrete environments (Table 1) than of the continuous ones (Table 3)."
     ),
-    ambiguity='"most effective" has no metric; the solved fraction is our reading.',
+    notes="'most effective' has no metric; the solved fraction is our reading.",
 )
-def count_most_effective_discrete(v: View) -> Verdict:
-    four = (GEC, GECG, EC, ECG)
-    d = sum(v.solved(e, a) for e in DISCRETE for a in four) / (len(DISCRETE) * 4)
-    c = sum(v.solved(e, a) for e in CONTINUOUS for a in four) / (len(CONTINUOUS) * 4)
-    return _verdict(d > c, {"solved fraction discrete / continuous": f"{d:.2f} / {c:.2f}"})
+def count_most_effective_discrete(v: View):
+    d = solved_fraction(v, DISCRETE, COUNT_AGENTS)
+    c = solved_fraction(v, CONTINUOUS, COUNT_AGENTS)
+    return Part(
+        "solves more of the discrete environments",
+        ALL,
+        (
+            check(
+                "solved fraction, discrete vs continuous",
+                d[0] > c[0],
+                f"{d[1]}/{d[2]} = {d[0]:.2f} vs {c[1]}/{c[2]} = {c[0]:.2f}",
+            ),
+        ),
+    )

@@ -1,30 +1,192 @@
-"""The registry of claims: a claim is a predicate over a :class:`~gdir.claims.views.View`,
-declared with :func:`claim` under a stable id, with its quote, section and reading as
-explicit arguments."""
+"""The grading rule and the registry of claims.
+
+A claim is a predicate over a :class:`~gdir.claims.views.View`, declared with :func:`claim`
+under a stable id (``C07``) with its quote, section and reading as explicit arguments.  The
+predicate returns one or more :class:`Part`: the sentence's statement(s), each a quantifier
+over :class:`Item` (an environment, a pair of agents, a step of a sequence), each item graded
+*for* (the sentence's relation holds, strictly: a tie is never a win), *tie* or *against*.
+
+The grading rule (:func:`grade`), the same for every claim:
+
+- the quantifier's threshold: ``all`` (a universal, a superlative, a definite statement about
+  named cells, a generic statement of an effect): every item for; ``most`` ("most", "often"):
+  more than half of all items for (a tie is not for); ``trend`` ("generally", "tend to",
+  "in general", "overall" over unnamed environments): more items for than against, ties set
+  aside and counted; ``some`` ("can", "may", "could", "some"): at least one item for;
+- **holds**: the threshold is met;
+- **holds with exceptions**: not met, but the direction is right on balance (more items for
+  than against): the items against and the ties are the exceptions, listed;
+- **fails**: as many items against as for, or more;
+- **not checkable**: a cell the claim reads is not in the view (the view names it).
+
+A claim's verdict is the worst of its parts'.  A lenient reading, where the text invites one,
+is a second predicate with its own verdict, shown beside the headline, never instead of it.
+"""
 
 from __future__ import annotations
 
 import math
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-HOLDS, FAILS, NA = "holds", "fails", "n/a"
+FOR, TIE, AGAINST = "for", "tie", "against"
+ALL, MOST, TREND, SOME = "all", "most", "trend", "some"
+QUANTIFIERS = (ALL, MOST, TREND, SOME)
+HOLDS, EXCEPTIONS, FAILS, NA = "holds", "holds with exceptions", "fails", "not checkable"
+#: Verdicts from best to worst (a claim's verdict is its worst part's).
+ORDER = (HOLDS, EXCEPTIONS, FAILS, NA)
+#: The threshold of each quantifier, in words (rendered with the rule).
+THRESHOLDS = {
+    ALL: "every item for",
+    MOST: "more than half of all items for (a tie is not for)",
+    TREND: "more items for than against (ties set aside, and counted)",
+    SOME: "at least one item for",
+}
 
 _ID = re.compile(r"C\d{2,3}")
+
+
+def grade(quantifier: str, n_for: int, n_tie: int, n_against: int) -> str:
+    """The verdict of one part: its quantifier's threshold, else the balance of for and against."""
+    n = n_for + n_tie + n_against
+    if quantifier == ALL:
+        met = n > 0 and n_for == n
+    elif quantifier == MOST:
+        met = n_for > n / 2
+    elif quantifier == TREND:
+        met = n_for > n_against
+    elif quantifier == SOME:
+        met = n_for >= 1
+    else:
+        raise ValueError(f"quantifier {quantifier!r}; valid: {', '.join(QUANTIFIERS)}")
+    if met:
+        return HOLDS
+    return EXCEPTIONS if n_for > n_against else FAILS
+
+
+@dataclass(frozen=True)
+class Item:
+    """One thing a statement quantifies over, graded for / tie / against."""
+
+    label: str
+    """What is compared, in words: ``walled-maze-10: Explore-Count GDIR vs Explore-Count``."""
+    outcome: str
+    detail: str = ""
+    """The deciding numbers: ``34 vs 42``."""
+
+    def __post_init__(self) -> None:
+        if self.outcome not in (FOR, TIE, AGAINST):
+            raise ValueError(f"item outcome {self.outcome!r}")
+
+    def text(self) -> str:
+        return f"{self.label} ({self.detail})" if self.detail else self.label
+
+
+@dataclass(frozen=True)
+class Part:
+    """A statement of the sentence: a quantifier over items."""
+
+    what: str
+    quantifier: str
+    items: tuple[Item, ...]
+    note: str = ""
+    """Numbers that do not decide but explain (the largest gap, a test's p value)."""
+
+    def __post_init__(self) -> None:
+        if self.quantifier not in QUANTIFIERS:
+            raise ValueError(f"quantifier {self.quantifier!r}; valid: {', '.join(QUANTIFIERS)}")
+
+    def count(self, outcome: str) -> int:
+        return sum(i.outcome == outcome for i in self.items)
+
+    @property
+    def counts(self) -> tuple[int, int, int]:
+        return self.count(FOR), self.count(TIE), self.count(AGAINST)
+
+    @property
+    def status(self) -> str:
+        return grade(self.quantifier, *self.counts)
+
+    def exceptions(self) -> list[Item]:
+        """Items against, then ties (for ``some``: none; the quantifier needs one item only)."""
+        if self.quantifier == SOME:
+            return []
+        return [i for i in self.items if i.outcome == AGAINST] + [i for i in self.items if i.outcome == TIE]
+
+    def tally(self) -> str:
+        f, t, a = self.counts
+        return f"{f} for, {t} tie{'s' * (t != 1)}, {a} against ({self.quantifier}: {THRESHOLDS[self.quantifier]})"
 
 
 @dataclass(frozen=True)
 class Verdict:
     status: str
+    parts: tuple[Part, ...] = ()
+    missing: str = ""
     numbers: dict = field(default_factory=dict)
 
-    def text(self) -> str:
-        return "; ".join(f"{k}: {v}" for k, v in self.numbers.items())
+    @classmethod
+    def of(cls, parts: Part | Iterable[Part], numbers: dict | None = None) -> Verdict:
+        parts = (parts,) if isinstance(parts, Part) else tuple(parts)
+        if not parts:
+            raise ValueError("a verdict needs at least one part")
+        status = max((p.status for p in parts), key=ORDER.index)
+        return cls(status, parts, numbers=numbers or {})
+
+    def brief(self, limit: int = 3) -> str:
+        """One line: the worst part's tally and its first exceptions."""
+        if self.status == NA:
+            return f"not checkable here: {self.missing}"
+        worst = max(self.parts, key=lambda p: ORDER.index(p.status))
+        exc = worst.exceptions()
+        more = f" (+{len(exc) - limit} more)" if len(exc) > limit else ""
+        tail = f"; exceptions: {'; '.join(i.text() for i in exc[:limit])}{more}" if exc else ""
+        return f"{worst.what}: {worst.counts[0]} for, {worst.counts[1]} tie, {worst.counts[2]} against{tail}"
 
 
 class Missing(LookupError):
     """A cell the claim reads is not in the view."""
+
+
+# --- items --------------------------------------------------------------------------------------
+
+
+def _nan(x) -> bool:
+    return x is None or (isinstance(x, float) and math.isnan(x))
+
+
+def compare(label: str, a: float, b: float, lower_is_better: bool = True, fmt=None) -> Item:
+    """``a`` better than ``b`` (strictly): for; equal: tie; worse: against.  NaN (unsolved, no
+    value) is the worst value; two NaNs are a tie."""
+    f = fmt or _fmt
+    detail = f"{f(a)} vs {f(b)}"
+    if _nan(a) and _nan(b):
+        return Item(label, TIE, detail)
+    if _nan(b):
+        return Item(label, FOR, detail)
+    if _nan(a):
+        return Item(label, AGAINST, detail)
+    if a == b:
+        return Item(label, TIE, detail)
+    better = a < b if lower_is_better else a > b
+    return Item(label, FOR if better else AGAINST, detail)
+
+
+def check(label: str, ok: bool, detail: str = "") -> Item:
+    """A yes/no item: for or against."""
+    return Item(label, FOR if ok else AGAINST, detail)
+
+
+# --- the registry -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Reading:
+    """A lenient reading: its text and its predicate (View -> Part | parts)."""
+
+    text: str
+    func: Callable
 
 
 @dataclass(frozen=True)
@@ -41,95 +203,162 @@ class Comparison:
 class Claim:
     id: str
     name: str
+    section: str
+    """The paper's section (a label of :data:`gdir.claims.paper.SECTIONS`)."""
+    paragraph: str
+    """The run-in heading of its paragraph (``First Solve``), or ``""``."""
+    tables: tuple[int, ...]
+    """The tables the claim reads."""
     quote: str
-    where: str
-    strict: str
-    ambiguity: str
+    reading: str
+    """The strict reading: the plain meaning of the sentence, as a predicate."""
+    notes: str
+    """Where the sentence is vague, and what the reading chose."""
     func: Callable
+    lenient: Reading | None = None
     compare: Callable | None = None
+    order: int = 0
 
-    def __call__(self, frame) -> Verdict:
-        return self.func(frame)
+    @property
+    def where(self) -> str:
+        head = f"Section {self.section}" if self.section[0].isdigit() else self.section
+        tables = ""
+        if self.tables:
+            t = sorted(self.tables)
+            tables = f" (Table{'s' * (len(t) > 1)} {_ranges(t)})"
+        return head + (f", {self.paragraph}" if self.paragraph else "") + tables
+
+    def evaluate(self, view, func: Callable | None = None) -> Verdict:
+        """The verdict on ``view`` (a View or a frame); a missing cell: not checkable."""
+        from gdir.claims.views import View
+
+        v = view if isinstance(view, View) else View(view)
+        try:
+            out = (func or self.func)(v)
+        except Missing as exc:
+            return Verdict(NA, missing=str(exc))
+        return out if isinstance(out, Verdict) else Verdict.of(out)
+
+    def __call__(self, view) -> Verdict:
+        return self.evaluate(view)
+
+    def evaluate_lenient(self, view) -> Verdict | None:
+        return None if self.lenient is None else self.evaluate(view, self.lenient.func)
 
 
-#: Every claim, in the order of declaration (:func:`claims` sorts them by id).
-CLAIMS: list[Claim] = []
-_BY_ID: dict[str, Claim] = {}
+def _ranges(nums: list[int]) -> str:
+    out, start = [], None
+    for i, n in enumerate(nums):
+        if start is None:
+            start = n
+        if i + 1 == len(nums) or nums[i + 1] != n + 1:
+            out.append(str(start) if start == n else f"{start}-{n}")
+            start = None
+    return ", ".join(out)
 
 
 class ClaimError(ValueError):
-    """A claim declared twice under one id, or with an invalid id or an empty field."""
+    """A claim declared twice under one id, with an invalid id, section or empty field."""
+
+
+class Registry:
+    """Claims by id; :meth:`ordered` lists them in the paper's order (section, then declaration)."""
+
+    def __init__(self) -> None:
+        self._by_id: dict[str, Claim] = {}
+
+    def add(self, c: Claim) -> Claim:
+        if c.id in self._by_id:
+            raise ClaimError(f"claim id {c.id} declared twice: {self._by_id[c.id].name} and {c.name}")
+        self._by_id[c.id] = c
+        return c
+
+    def get(self, cid: str) -> Claim:
+        return self._by_id[cid]
+
+    def __contains__(self, cid: str) -> bool:
+        return cid in self._by_id
+
+    def __len__(self) -> int:
+        return len(self._by_id)
+
+    def ordered(self) -> list[Claim]:
+        from gdir.claims.paper import SECTIONS
+
+        return sorted(self._by_id.values(), key=lambda c: (SECTIONS.index(c.section), c.order))
+
+
+#: The claims of the paper.
+REGISTRY = Registry()
+_COUNTER = [0]
 
 
 def claim(
     cid: str,
     *,
+    section: str,
     quote: str,
-    where: str,
-    strict: str,
-    ambiguity: str = "none",
+    reading: str,
+    paragraph: str = "",
+    tables: tuple[int, ...] = (),
+    notes: str = "",
+    lenient: tuple[str, Callable] | None = None,
     compare: Callable | None = None,
+    registry: Registry | None = None,
 ):
-    """Register the decorated predicate as claim ``cid`` (``C07``); the predicate accepts a
-    frame or a :class:`~gdir.claims.views.View` and returns a :class:`Verdict`."""
+    """Register the decorated predicate (View -> Part | [Part]) as claim ``cid``."""
+    from gdir.claims.paper import SECTIONS
+
     if not _ID.fullmatch(cid):
         raise ClaimError(f"claim id {cid!r}: expected C and two or three digits")
-    for name, value in (("quote", quote), ("where", where), ("strict", strict), ("ambiguity", ambiguity)):
+    if section not in SECTIONS:
+        raise ClaimError(f"claim {cid}: section {section!r} is not one of the audited sections")
+    for name, value in (("quote", quote), ("reading", reading)):
         if not isinstance(value, str) or not value.strip():
             raise ClaimError(f"claim {cid}: {name} must be a non-empty string")
 
     def deco(func):
-        from gdir.claims.views import View
-
-        def predicate(frame) -> Verdict:
-            v = frame if isinstance(frame, View) else View(frame)
-            try:
-                return func(v)
-            except Missing as exc:
-                return Verdict(NA, {"missing": str(exc)})
-
-        predicate.__name__ = func.__name__
-        predicate.__doc__ = func.__doc__
-        predicate.__wrapped__ = func
-        if cid in _BY_ID:
-            raise ClaimError(f"claim id {cid} declared twice: {_BY_ID[cid].name} and {func.__name__}")
-        c = Claim(cid, func.__name__, " ".join(quote.split()), where, strict, ambiguity, predicate, compare)
-        CLAIMS.append(c)
-        _BY_ID[cid] = c
-        predicate.claim_id = cid
-        return predicate
+        _COUNTER[0] += 1
+        c = Claim(
+            id=cid,
+            name=func.__name__,
+            section=section,
+            paragraph=paragraph,
+            tables=tuple(tables),
+            quote=" ".join(quote.split()),
+            reading=" ".join(reading.split()),
+            notes=" ".join(notes.split()),
+            func=func,
+            lenient=None if lenient is None else Reading(" ".join(lenient[0].split()), lenient[1]),
+            compare=compare,
+            order=_COUNTER[0],
+        )
+        (REGISTRY if registry is None else registry).add(c)
+        func.claim = c
+        return func
 
     return deco
 
 
 def claims() -> list[Claim]:
-    """Every registered claim, by id."""
-    return sorted(CLAIMS, key=lambda c: c.id)
+    """Every claim of the paper, in the paper's order."""
+    return REGISTRY.ordered()
 
 
 def by_id(cid: str) -> Claim:
-    return _BY_ID[cid]
+    return REGISTRY.get(cid)
 
 
-# --- formatting and comparison helpers ---------------------------------------------------------
+# --- formatting ---------------------------------------------------------------------------------
 
 BUDGET = 100
-
-
-def _na(x) -> bool:
-    import pandas as pd
-
-    return x is None or x is pd.NA or (isinstance(x, float) and math.isnan(x))
-
-
-def _true(x) -> bool:
-    """A boolean-dtype cell that is True (not NA)."""
-    return not _na(x) and bool(x)
 
 
 def _fmt(x) -> str:
     if isinstance(x, bool):
         return "yes" if x else "no"
+    if x is None:
+        return "-"
     if isinstance(x, float):
         if math.isnan(x):
             return "-"
@@ -137,25 +366,17 @@ def _fmt(x) -> str:
     return str(x)
 
 
-def _fs(v: float) -> str:
-    """A first solve run with the budget rule made visible."""
+def fs(v: float) -> str:
+    """A first solve run with the budget rule made visible (unsolved = ``-``)."""
     return "-" if v >= BUDGET else _fmt(v)
 
 
-def _envmap(d: dict, f=_fmt) -> str:
-    return ", ".join(f"{k} {f(x)}" for k, x in d.items())
+def _true(x) -> bool:
+    """A boolean-dtype cell that is True (not NA)."""
+    return not _nan(x) and x is not _pd_na() and bool(x)
 
 
-def _lt(a: float, b: float) -> bool:
-    """a < b where NaN (unsolved) is worst."""
-    if math.isnan(a):
-        return False
-    return math.isnan(b) or a < b
+def _pd_na():
+    import pandas as pd
 
-
-def _le(a: float, b: float) -> bool:
-    return math.isnan(b) or (not math.isnan(a) and a <= b)
-
-
-def _verdict(ok: bool, numbers: dict) -> Verdict:
-    return Verdict(HOLDS if ok else FAILS, numbers)
+    return pd.NA

@@ -4,10 +4,23 @@ from __future__ import annotations
 
 import sys
 
-from gdir.claims.audit import Audit, audit, clean_cell_ids
-from gdir.claims.engine import FAILS, HOLDS, NA
+from gdir.claims import coverage
+from gdir.claims.audit import EVALUATIONS, Across, Audit, audit, clean_cell_ids, worse
+from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, THRESHOLDS, Verdict
 from gdir.claims.stats import REPS, SEED
 from gdir.claims.views import CLEAN_ROOT, DuplicateRow, ResultsMissing, load, results_folder
+
+SHORT = {HOLDS: "holds", EXCEPTIONS: "exceptions", FAILS: "fails", NA: "n/a"}
+LIMIT = 12
+"""Exceptions listed per part (the rest counted)."""
+
+
+def _esc(s: str) -> str:
+    return s.replace("|", "\\|").replace("\n", " ")
+
+
+def _anchor(cid: str) -> str:
+    return f"[{cid}](#{cid.lower()})"
 
 
 def _poi_text(label, axis, st) -> str:
@@ -18,66 +31,200 @@ def _poi_text(label, axis, st) -> str:
     return f"{label} ({axis}; {nx} vs {ny} runs, {t} tasks): PoI {p:.2f} [{lo:.2f}, {hi:.2f}], {word}"
 
 
-def _across_text(a: dict, what: str) -> str:
-    c = a["counts"]
-    n = c[HOLDS] + c[FAILS]
-    if n == 0 and c[NA] == 0:
+def _across_text(a: Across, what: str) -> str:
+    if a.varied == 0:
         return f"n/a (no {what} varies a cell it reads)"
-    s = f"holds in {c[HOLDS]}/{n} {what}s"
+    c = a.counts
+    parts = [f"keeps its grade ({a.reference}) or better in {a.keeping()}/{a.varied} {what}s; holds in {c[HOLDS]}"]
+    if c[EXCEPTIONS]:
+        parts.append(f"with exceptions in {c[EXCEPTIONS]}")
+    if c[FAILS]:
+        parts.append(f"fails in {c[FAILS]} ({', '.join(a.views[FAILS][:LIMIT])}{', ...' if c[FAILS] > LIMIT else ''})")
     if c[NA]:
-        s += f" ({c[NA]} n/a: a cell missing)"
-    if a["failing"]:
-        s += "; fails in " + ", ".join(a["failing"])
+        parts.append(f"not checkable in {c[NA]} (a cell missing)")
+    s = "; ".join(parts)
+    if a.held:
+        s += ". PPO is held at its paper instance (its sets are computed on the paper's start state only)"
+    if a.first_failure is not None:
+        s += f". First {what} below its grade: {a.first_failure.brief(2)}"
     return s
 
 
-def _esc(s: str) -> str:
-    return s.replace("|", "\\|").replace("\n", " ")
+def _short_across(a: Across) -> str:
+    """holds / with exceptions / fails (/ not checkable) of the views that vary a cell it reads."""
+    if not a.varied:
+        return "n/a"
+    c = a.counts
+    return f"{c[HOLDS]}/{c[EXCEPTIONS]}/{c[FAILS]}" + (f"/{c[NA]}" if c[NA] else "")
 
 
-def render(audits: list[Audit], paper_frame=None) -> str:
+def _verdict_lines(name: str, v: Verdict) -> list[str]:
+    if v.status == NA:
+        return [f"- **{name}**: not checkable: {v.missing}"]
+    lines = [f"- **{name}**: {v.status}."]
+    for p in v.parts:
+        line = f"  - {p.what}: {p.status}; {p.tally()}"
+        exc = p.exceptions()
+        if exc:
+            more = f" (+{len(exc) - LIMIT} more)" if len(exc) > LIMIT else ""
+            line += f". Exceptions: {'; '.join(i.text() for i in exc[:LIMIT])}{more}"
+        if p.quantifier == "some" and p.count("for"):
+            firsts = [i.text() for i in p.items if i.outcome == "for"][:3]
+            line += f". For: {'; '.join(firsts)}"
+        if p.note:
+            line += f". {p.note}"
+        lines.append(line + ".")
+    return lines
+
+
+def rule_lines() -> list[str]:
+    q = THRESHOLDS
+    return [
+        "## How a claim is graded",
+        "",
+        "One rule for every claim. A claim is one statement of one sentence, read strictly: its **plain",
+        "meaning**, as a predicate over the results. The statement quantifies over *items* (environments,",
+        "pairs of agents, steps of a sequence); each item is **for** (the stated relation holds, strictly:",
+        "a tie is never a win, a shared best is not 'the best'), a **tie**, or **against**.",
+        "",
+        f"- Quantifier thresholds: **all** (a universal, a superlative, a definite statement about named cells, a generic statement of an effect): {q['all']}; **most** ('most', 'often'): {q['most']}; **trend** ('generally', 'tend to', 'in general', 'overall' over unnamed environments): {q['trend']}; **some** ('can', 'may', 'could', 'some'): {q['some']}.",
+        "- **holds**: the threshold is met.",
+        "- **holds with exceptions**: the threshold is not met but the direction is right on balance (more items for than against); the items against and the ties are listed as the exceptions.",
+        "- **fails**: as many items against as for, or more.",
+        "- **not checkable**: a cell the claim reads is missing from that view (named); sentences the tables cannot decide are listed at the end with the reason.",
+        "- A statement with several parts (a and b) takes its worst part's verdict. A sentence with two statements is two claims.",
+        "- Learning speed is the first solve run (unsolved = the run budget, 100; PPO: the mean of its 10 sets, the paper's rule), and it is compared on the **Train rows** of TD-Learning and Q-Learning: their Test rows are greedy runs after a 100-run training phase. Minimum steps (efficiency) use both rows.",
+        "- A **lenient reading**, where the text invites one, is a second line with its own verdict, never the headline.",
+        "",
+    ]
+
+
+def _counts(audits: list[Audit]) -> list[str]:
+    lines = ["| evaluation | holds | holds with exceptions | fails | not checkable |", "|---|---:|---:|---:|---:|"]
+    for w in EVALUATIONS:
+        c = {k: 0 for k in ORDER}
+        for a in audits:
+            c[a.verdict(w).status] += 1
+        lines.append(f"| {w} | {c[HOLDS]} | {c[EXCEPTIONS]} | {c[FAILS]} | {c[NA]} |")
+    return lines
+
+
+def _finding(a: Audit, v: Verdict) -> str:
+    c = a.claim
+    return (
+        f"{_anchor(c.id)} ({c.section}) *{_esc(c.quote[:90])}{'...' if len(c.quote) > 90 else ''}*: {_esc(v.brief())}"
+    )
+
+
+def findings(audits: list[Audit]) -> list[str]:
+    """The summary in words: what fails on the paper's own numbers, what depends on the code's
+    quirks, what does not survive other seeds or instances, each with its deciding numbers."""
+    fail = [a for a in audits if a.published.status == FAILS]
+    exc = [a for a in audits if a.published.status == EXCEPTIONS]
+    quirks = [a for a in audits if worse(a.clean.status, a.paper.status) and a.clean.status != NA]
+    clean_better = [a for a in audits if worse(a.paper.status, a.clean.status) and a.paper.status != NA]
+    ours = [a for a in audits if a.paper.status != a.published.status]
+
+    seeds = [a for a in audits if a.seeds.fragile()]
+    inst = [a for a in audits if a.instances.fragile()]
+    n = len(audits)
+    lines = [
+        "## Findings",
+        "",
+        f"{n} claims. On the paper's own numbers {sum(a.published.status == HOLDS for a in audits)} hold, "
+        f"{len(exc)} hold with exceptions and {len(fail)} fail; {len(quirks)} lose their verdict when the code's quirks are "
+        f"switched off (clean fidelity); of those that hold (with or without exceptions) on our paper-fidelity results, "
+        f"{len(seeds)} keep their grade in at most half of the other seeds and {len(inst)} in at most half of the other "
+        "environment instances.",
+        "",
+        f"**Fail on the paper's own numbers** ({len(fail)}):",
+        "",
+    ]
+    lines += [f"- {_finding(a, a.published)}" for a in fail] or ["- none"]
+    lines += ["", f"**Hold only with exceptions on the paper's own numbers** ({len(exc)}):", ""]
+    lines += [f"- {_finding(a, a.published)}" for a in exc] or ["- none"]
+    lines += ["", f"**Hold only because of the code's quirks** (paper fidelity better than clean; {len(quirks)}):", ""]
+    lines += [
+        f"- {_finding(a, a.clean)} (paper fidelity: {a.paper.status}, clean: {a.clean.status})" for a in quirks
+    ] or ["- none"]
+    if clean_better:
+        lines += ["", f"Better under clean fidelity ({len(clean_better)}):", ""]
+        lines += [
+            f"- {_anchor(a.claim.id)}: paper fidelity {a.paper.status}, clean {a.clean.status}" for a in clean_better
+        ]
+    for title, key, what, group in (
+        ("the seed", "seeds", "trials", seeds),
+        ("the environment instance", "instances", "draws", inst),
+    ):
+        lines += [
+            "",
+            f"**Fragile to {title}** (keeps its grade in at most half of the {what} that change a cell it reads; {len(group)}):",
+            "",
+        ]
+        for a in group:
+            x = getattr(a, key)
+            line = f"- {_anchor(a.claim.id)} ({a.claim.section}, {a.paper.status}): keeps it in {x.keeping()}/{x.varied} {what}"
+            if x.first_failure is not None:
+                line += f"; e.g. {x.first_failure.status}: {_esc(x.first_failure.brief(2))}"
+            if x.held:
+                line += " (PPO held at its paper instance)"
+            lines.append(line)
+        if not group:
+            lines.append("- none")
+    lines += [
+        "",
+        f"**Our regenerated results grade differently from the printed ones** ({len(ours)}; PPO sets are not repeatable across machines, see deviations.md):",
+        "",
+    ]
+    lines += [
+        f"- {_anchor(a.claim.id)}: published {a.published.status}, paper fidelity {a.paper.status}: {_esc(a.paper.brief(2))}"
+        for a in ours
+    ] or ["- none"]
+    return lines + [""]
+
+
+def render(audits: list[Audit]) -> str:
+    cov = coverage.summary([a.claim for a in audits])
     lines = [
         "# Claims audit: does the paper hold?",
         "",
-        "Generated by `snakemake claims` (`gdir/claims.py`); do not edit. One claim per sentence of the",
-        "paper (abstract, Sections 5-7, appendix discussions), each a predicate over the results frame,",
-        "evaluated four ways: on the **published** numbers (the appendix tables, `paper_tables/published/`),",
-        "on our **paper**-fidelity results (trial 0, instance 1), under **clean** fidelity",
-        "(`results-clean-r100/`: the Go-Explore variants with every quirk of `gdir/fidelity.py` off;",
-        "tabular agents and PPO have no quirk and keep their paper cells), and **across seeds and",
-        "instances** (the fraction of extra trials k / environment instances S in which the claim holds,",
-        "counting the views in which a cell it reads changes; trial k replaces trial 0, a seed-invariant",
-        "cell stands for itself; instances vary the unwalled mazes and classic control, the walled maze,",
-        "Hanoi and Nim have one instance). Where a claim compares agents, the probability of improvement",
-        f"(PoI) of X over Y with a stratified-bootstrap 95 % interval (rliable, {REPS} resamples, seed {SEED});",
-        "run k of a cell is trial k (PPO: set k; random range: its paper trial), complete cases only;",
-        "unsolved first solve = 100 runs, unsolved min steps = worst.",
-        "A claim that fails is a finding about the paper (or about our reading), not a bug.",
+        "Generated by `snakemake claims` (`python -m gdir.claims`, package `gdir/claims/`); do not edit.",
+        f"{cov['sentences']} sentences of the abstract, the introduction, Sections 3-7 and the appendices: "
+        f"{cov['checkable']} checkable, all {cov['checkable']} audited as {len(audits)} claims; {cov['ledger']} "
+        f"statements of how the tables were made, checked against the tables in the ledger "
+        "(`published/contradictions.md`); "
+        f"{cov['not_checkable']} not checkable (listed at the end with the reason). Section 2 (related work) "
+        "describes other papers and is not audited.",
+        "",
+        "Each claim is evaluated on the **published** numbers (the appendix tables, `paper_tables/published/`), on "
+        "our **paper**-fidelity results (trial 0, instance 1), under **clean** fidelity (`results-clean-r100/`: the "
+        "Go-Explore variants with every quirk of `gdir/fidelity.py` off; tabular agents and PPO have no quirk and "
+        "keep their paper cells), and **across seeds and instances**: in how many of the extra trials k (trial k "
+        "replaces trial 0; a seed-invariant cell stands for itself) and of the instance draws j (the j-th other "
+        "instance of each environment that has instances: the unwalled mazes' layouts, classic control's start "
+        "states; PPO, computed on the paper's instance only, is held there) it holds, counting the views that "
+        "change a cell it reads. Where a claim compares agents, rliable's probability of improvement (PoI) of X "
+        f"over Y with a stratified-bootstrap 95 % interval ({REPS} resamples, seed {SEED}); run k of a cell is "
+        "trial k (PPO: set k; random range: its trial) or instance draw k, complete cases only; unsolved first "
+        "solve = 100 runs, unsolved min steps = worst. A claim that fails is a finding about the paper (or about "
+        "our reading), not a bug.",
         "",
     ]
-    summary = {w: {HOLDS: 0, FAILS: 0, NA: 0} for w in ("published", "paper", "clean")}
-    for a in audits:
-        for w in summary:
-            summary[w][getattr(a, w).status] += 1
-    lines += ["| evaluation | holds | fails | n/a |", "|---|---:|---:|---:|"]
-    lines += [f"| {w} | {s[HOLDS]} | {s[FAILS]} | {s[NA]} |" for w, s in summary.items()]
+    lines += findings(audits)
+    lines += rule_lines()
+    lines += ["## Overview", ""] + _counts(audits) + [""]
     lines += [
+        "Seeds and instances: the views that change a cell the claim reads, as holds / with exceptions / fails (/ not checkable).",
         "",
-        "## Overview",
-        "",
-        "| id | claim | where | published | paper | clean | seeds | instances |",
+        "| id | where | claim | published | paper | clean | seeds | instances |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for a in audits:
         c = a.claim
-
-        def short(d):
-            k = d["counts"]
-            n = k[HOLDS] + k[FAILS]
-            return f"{k[HOLDS]}/{n}" if n else "n/a"
-
+        q = c.quote if len(c.quote) <= 70 else c.quote[:67] + "..."
         lines.append(
-            f"| [{c.id}](#{c.id.lower()}) | `{c.name}` | {_esc(c.where.split(' (')[0].rstrip('.'))} | {a.published.status} | {a.paper.status} | {a.clean.status} | {short(a.seeds)} | {short(a.instances)} |"
+            f"| {_anchor(c.id)} | {_esc(c.where)} | {_esc(q)} | {SHORT[a.published.status]} | {SHORT[a.paper.status]} | "
+            f"{SHORT[a.clean.status]} | {_short_across(a.seeds)} | {_short_across(a.instances)} |"
         )
     for a in audits:
         c = a.claim
@@ -85,27 +232,36 @@ def render(audits: list[Audit], paper_frame=None) -> str:
             "",
             f"## {c.id}",
             "",
-            f"`{c.name}`: {c.where}",
+            f"`{c.name}`: {c.where}.",
             "",
             f"> {c.quote}",
             "",
-            f"- **Strict reading**: {c.strict}",
-            f"- **Ambiguity**: {c.ambiguity}",
-            f"- **Published**: {a.published.status}. {a.published.text()}",
-            f"- **Paper fidelity**: {a.paper.status}. {a.paper.text()}",
-            f"- **Clean fidelity**: {a.clean.status}. {a.clean.text()}",
-            f"- **Across seeds**: {_across_text(a.seeds, 'trial')}",
-            f"- **Across instances**: {_across_text(a.instances, 'instance')}",
+            f"- **Reading**: {c.reading}",
         ]
+        if c.notes:
+            lines.append(f"- **Notes**: {c.notes}")
+        for w in EVALUATIONS:
+            lines += _verdict_lines(
+                {"published": "Published", "paper": "Paper fidelity", "clean": "Clean fidelity"}[w], a.verdict(w)
+            )
+        if c.lenient is not None:
+            ln = "; ".join(f"{w} {a.lenient[w].status}" for w in EVALUATIONS)
+            lines.append(f"- **Lenient reading** ({c.lenient.text}): {ln}.")
+            for w in EVALUATIONS:
+                if a.lenient[w].status != a.verdict(w).status:
+                    lines.append(f"  - {w}: {_esc(a.lenient[w].brief())}")
+        lines.append(f"- **Across seeds**: {_across_text(a.seeds, 'trial')}")
+        lines.append(f"- **Across instances**: {_across_text(a.instances, 'draw')}")
         for label, axis, st in a.rliable:
             lines.append(f"- **rliable**: {_poi_text(label, axis, st)}")
+    lines += ["", "## Sentences not audited as claims", ""] + coverage.render_not_checkable()
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
     import argparse
 
-    from gdir.results import write_text_atomic
+    from gdir.results import ResultError, write_text_atomic
 
     p = argparse.ArgumentParser(
         prog="python -m gdir.claims", description="Render the claims audit (paper_tables/claims.md)."
@@ -118,8 +274,6 @@ def main(argv=None) -> int:
     if args.list_clean_cells:
         print("\n".join(clean_cell_ids()))
         return 0
-    from gdir.results import ResultError
-
     try:
         for root in (args.results, args.clean):
             results_folder(root)

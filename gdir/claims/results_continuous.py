@@ -3,239 +3,318 @@
 from __future__ import annotations
 
 from gdir.claims.common import (
-    _LEADERS,
+    CARTPOLE_PLAIN,
+    COUNT_AGENTS,
     EC,
     ECG,
     GE,
     GEC,
     GECG,
     GEG,
-    LABEL,
+    GO_EXPLORE,
     PPO,
     PPO_ENVS,
     TABLE3_AGENTS,
-    _best,
-    _best_of_table3,
+    comparison,
+    faster,
+    lab,
+    ppo_discretized,
+    ppo_solves,
+    solved_item,
+    tie_as_for,
+    unsolved_item,
+    with_r_faster,
 )
-from gdir.claims.engine import (
-    Comparison,
-    Verdict,
-    _envmap,
-    _fmt,
-    _fs,
-    _verdict,
-    claim,
+from gdir.claims.engine import ALL, SOME, Comparison, Part, check, claim, compare, fs
+from gdir.claims.views import View
+
+SECTION = "5.2 Continuous state environments"
+FIRST = "First Solve Run"
+REPEATED = "Repeated States/Actions"
+
+
+def _vs_ppo(env: str, agent: str):
+    return [Comparison(f"{lab(agent)} vs {lab(p)}, {env}", (((env, agent, True), (env, p, False)),)) for p in PPO]
+
+
+@claim(
+    "C62",
+    section=SECTION,
+    paragraph="Overview",
+    tables=(3,),
+    quote=(
+        "As Cart Pole has a high chance of encountering the same state (usually the equilibrium state where pole is "
+        "balanced), which can negatively affect count-based algorithms by artificially inflating the visit counts,"
+    ),
+    reading=(
+        "inflated visit counts can hurt the count-based agents: for at least one count-based agent "
+        "(Go-Explore-Count, Explore-Count, with and without GDIR) and Cart Pole goal, encoding repeated states as "
+        "new states (the R columns) lowers the first solve run."
+    ),
+    notes="'can' asserts a possibility; the counts over all 12 pairs are given.",
 )
-from gdir.claims.views import (
-    View,
-)
+def repeated_states_motivation(v: View):
+    items = [with_r_faster(v, e, a) for e in CARTPOLE_PLAIN for a in COUNT_AGENTS]
+    return Part("R lowers the count-based agents' first solve run", SOME, tuple(items))
+
+
+def _best_at(v: View, env: str, agent: str, run: float | None, lenient: bool = False):
+    items = [tie_as_for(i) if lenient else i for i in (faster(v, env, agent, o) for o in TABLE3_AGENTS if o != agent)]
+    parts = [Part(f"{lab(agent)} first solves before every other agent of Table 3", ALL, tuple(items))]
+    if run is not None:
+        x = v.first(env, agent)
+        parts.append(
+            Part(
+                f"first solve run {run:g}",
+                ALL,
+                (check(f"{env}: {lab(agent)}", x == run, f"first solve {fs(x)}, the sentence: {run:g}"),),
+            )
+        )
+    return parts
 
 
 @claim(
     "C12",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3,),
     quote="Overall, Go-Explore-Count GDIR performs the best for Cart Pole 50 with a first solve run of 3,",
-    where="Section 5.2, First Solve Run (Table 3).",
-    strict=(
-        "Go-Explore-Count GDIR first solves Cart Pole 50 in run 3, and no agent of Table 3 (PPO: its "
-        "10-set average) is lower."
+    reading=(
+        "on Cart Pole 50, (a) Go-Explore-Count GDIR first solves in fewer runs than every other agent of Table 3 "
+        "(PPO: its 10-set mean), strictly; (b) its first solve run is 3."
     ),
-    ambiguity="Go-Explore-Count and Explore-Count also print 3 (a tie counts as best).",
-    compare=lambda: [
-        Comparison(
-            f"Go-Explore-Count GDIR vs {LABEL[p]}, Cart Pole 50",
-            ((("cartpole-50", GECG, True), ("cartpole-50", p, False)),),
-        )
-        for p in PPO
-    ],
+    notes="A named environment: 'Overall' ranges over nothing, the statement is definite.",
+    lenient=("a shared best counts as the best", lambda v: _best_at(v, "cartpole-50", GECG, 3, True)),
+    compare=lambda: _vs_ppo("cartpole-50", GECG),
 )
-def cp50_gec_gdir_best(v: View) -> Verdict:
-    return _best_of_table3(v, "cartpole-50", GECG, 3)
+def cp50_gec_gdir_best(v: View):
+    return _best_at(v, "cartpole-50", GECG, 3)
 
 
 @claim(
     "C13",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3,),
     quote="while Go-Explore GDIR performs the best for Cart Pole 175 with a first solve run of 20.",
-    where="Section 5.2, First Solve Run (Table 3).",
-    strict="Go-Explore GDIR first solves Cart Pole 175 in run 20, and no agent of Table 3 is lower.",
-    ambiguity="none.",
-    compare=lambda: [
-        Comparison(
-            f"Go-Explore GDIR vs {LABEL[p]}, Cart Pole 175",
-            ((("cartpole-175", GEG, True), ("cartpole-175", p, False)),),
-        )
-        for p in PPO
-    ],
+    reading="on Cart Pole 175, (a) Go-Explore GDIR first solves in fewer runs than every other agent of Table 3; (b) in run 20.",
+    compare=lambda: _vs_ppo("cartpole-175", GEG),
 )
-def cp175_ge_gdir_best(v: View) -> Verdict:
-    return _best_of_table3(v, "cartpole-175", GEG, 20)
+def cp175_ge_gdir_best(v: View):
+    return _best_at(v, "cartpole-175", GEG, 20)
 
 
 @claim(
     "C14",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3,),
     quote="They both perform equally well for Cart Pole 100 with a first solve run of 6.",
-    where="Section 5.2, First Solve Run (Table 3).",
-    strict=(
-        "Go-Explore GDIR and Go-Explore-Count GDIR both first solve Cart Pole 100 in run 6, and no "
-        "agent of Table 3 is lower."
+    reading=(
+        "on Cart Pole 100, (a) Go-Explore GDIR and Go-Explore-Count GDIR both first solve in run 6; (b) each first "
+        "solves in fewer runs than every agent of Table 3 but the other."
     ),
-    ambiguity='"perform equally well" is read as "equal first solve run, and the best".',
+    notes="'perform equally well' is read as 'equal, and the best', as the paragraph ranks the agents.",
 )
-def cp100_both_6(v: View) -> Verdict:
+def cp100_both_6(v: View):
     a, b = v.first("cartpole-100", GEG), v.first("cartpole-100", GECG)
-    m, who = _best(v, "cartpole-100", TABLE3_AGENTS)
-    nums = {
-        "Go-Explore GDIR": _fs(a),
-        "Go-Explore-Count GDIR": _fs(b),
-        "best of Table 3": f"{_fmt(m)} ({', '.join(LABEL[x] for x in who)})",
-    }
-    return _verdict(a == b == 6 and a <= m, nums)
+    equal = [
+        check("cartpole-100: Go-Explore GDIR", a == 6, f"first solve {fs(a)}, the sentence: 6"),
+        check("cartpole-100: Go-Explore-Count GDIR", b == 6, f"first solve {fs(b)}, the sentence: 6"),
+    ]
+    best = [faster(v, "cartpole-100", x, o) for x in (GEG, GECG) for o in TABLE3_AGENTS if o not in (GEG, GECG)]
+    return [Part("both in run 6", ALL, tuple(equal)), Part("both first solve before the others", ALL, tuple(best))]
 
 
 @claim(
     "C15",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3, 37),
     quote="Explore-Count GDIR performs the best for Mountain Car with a first solve run of 7.",
-    where="Section 5.2, First Solve Run (Table 3).",
-    strict="Explore-Count GDIR first solves Mountain Car in run 7, and no agent of Table 3 is lower.",
-    ambiguity=(
-        "the paper contradicts itself: Table 3 and this sentence print 7, the full Table 37 prints "
-        "first solve run 3 (7 is its solve count, 7/100); the published view uses Table 37."
+    reading="on Mountain Car, (a) Explore-Count GDIR first solves in fewer runs than every other agent of Table 3; (b) in run 7.",
+    notes=(
+        "The paper contradicts itself: Table 3 and this sentence print 7, the full Table 37 prints first solve run 3 "
+        "(7 is its solve count, 7/100); the published view reads Table 37."
     ),
+    compare=lambda: _vs_ppo("mountaincar", ECG),
 )
-def mc_ec_gdir_best(v: View) -> Verdict:
-    return _best_of_table3(v, "mountaincar", ECG, 7)
+def mc_ec_gdir_best(v: View):
+    return _best_at(v, "mountaincar", ECG, 7)
+
+
+_LEADERS = (
+    ("cartpole-50", GECG),
+    ("cartpole-175", GEG),
+    ("cartpole-100", GEG),
+    ("cartpole-100", GECG),
+    ("mountaincar", ECG),
+)
 
 
 @claim(
     "C16",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3,),
     quote="These all learn faster and are more adaptable than PPO.",
-    where="Section 5.2, First Solve Run (Table 3).",
-    strict=(
-        "each agent the paragraph names, in its environment (Go-Explore-Count GDIR on Cart Pole 50, "
-        "Go-Explore GDIR on 175, both on 100, Explore-Count GDIR on Mountain Car), has a lower first "
-        "solve run than both PPO agents' 10-set averages there."
+    reading=(
+        "each agent the paragraph names, in its environment (Go-Explore-Count GDIR on Cart Pole 50, Go-Explore GDIR "
+        "on 175, both on 100, Explore-Count GDIR on Mountain Car), first solves in fewer runs than each PPO agent's "
+        "10-set mean there."
     ),
-    ambiguity="none.",
     compare=lambda: [
-        Comparison(f"Section 5.2 leaders vs {LABEL[p]}", tuple(((e, a, True), (e, p, False)) for e, a in _LEADERS))
+        Comparison(f"Section 5.2 leaders vs {lab(p)}", tuple(((e, a, True), (e, p, False)) for e, a in _LEADERS))
         for p in PPO
     ],
 )
-def leaders_faster_than_ppo(v: View) -> Verdict:
-    rows, bad = {}, []
-    for e, a in _LEADERS:
-        mine, ppo = v.first(e, a), min(v.first(e, p) for p in PPO)
-        rows[f"{e} {LABEL[a]}"] = f"{_fs(mine)} vs PPO {_fmt(ppo)}"
-        if not mine < ppo:
-            bad.append(f"{e} {LABEL[a]}")
-    return _verdict(
-        not bad,
-        {
-            "first solve vs best PPO": "; ".join(f"{k}: {t}" for k, t in rows.items()),
-            "not faster": ", ".join(bad) or "none",
-        },
-    )
+def leaders_faster_than_ppo(v: View):
+    return Part("faster than PPO", ALL, tuple(faster(v, e, a, p) for e, a in _LEADERS for p in PPO))
+
+
+_LONG = ("cartpole-100", "cartpole-100r", "cartpole-175", "cartpole-175r")
+
+
+@claim(
+    "C63",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(3,),
+    quote=(
+        'Contrasting with the results from the discrete environments, this highlights that the "Go" step is useful '
+        "if solving the environment is linked to long trajectories."
+    ),
+    reading=(
+        "where solving needs long trajectories (Cart Pole 100 and 175, plain and R), the better Go variant "
+        "(Go-Explore or Go-Explore-Count) first solves in fewer runs than Explore-Count (no 'Go' step), with and "
+        "without GDIR."
+    ),
+    notes=(
+        "Solutions of the 100x100 mazes are far longer (over a thousand steps), and there Explore-Count is the faster; "
+        "the reading keeps to the environments the paragraph discusses."
+    ),
+)
+def go_step_long_trajectories(v: View):
+    items = []
+    for e in _LONG:
+        for gos, ec in (((GE, GEC), EC), ((GEG, GECG), ECG)):
+            best = min(v.first(e, a) for a in gos)
+            who = " / ".join(lab(a) for a in gos)
+            items.append(compare(f"{e}: best of {who} vs {lab(ec)}", best, v.first(e, ec), fmt=fs))
+    return Part("the Go variants first solve earlier", ALL, tuple(items))
 
 
 @claim(
     "C17",
-    quote=("For Cart Pole 175 and Mountain Car, the non-GDIR methods fail to solve it, while PPO still manages to,"),
-    where="Section 5.2, Repeated States/Actions (Table 3).",
-    strict=(
-        "Go-Explore, Go-Explore-Count and Explore-Count (without GDIR) leave Cart Pole 175 and Mountain "
-        "Car unsolved, and each PPO agent solves both in at least one set."
+    section=SECTION,
+    paragraph=REPEATED,
+    tables=(3, 36, 39),
+    quote="For Cart Pole 175 and Mountain Car, the non-GDIR methods fail to solve it, while PPO still manages to,",
+    reading=(
+        "(a) Go-Explore, Go-Explore-Count and Explore-Count (without GDIR) leave Cart Pole 175 and Mountain Car "
+        "unsolved; (b) each PPO agent solves both in at least one of its 10 sets."
     ),
-    ambiguity='"the non-GDIR methods" is read as the Go-Explore variants of Table 3 without GDIR.',
+    notes="'the non-GDIR methods' is read as Table 3's Go-Explore variants without GDIR (Random, TD and Q fail too).",
 )
-def non_gdir_fail_cp175_mc(v: View) -> Verdict:
-    solved = [f"{e} {LABEL[a]}" for e in ("cartpole-175", "mountaincar") for a in (GE, GEC, EC) if v.solved(e, a)]
-    ppo = {f"{e} {LABEL[p]}": v.sets_solved(e, p) for e in ("cartpole-175", "mountaincar") for p in PPO}
-    ok = not solved and all(s > 0 for s, _ in ppo.values())
-    return _verdict(
-        ok,
-        {
-            "solved without GDIR": ", ".join(solved) or "none",
-            "PPO sets solved": ", ".join(f"{k} {s}/{n}" for k, (s, n) in ppo.items()),
-        },
-    )
+def non_gdir_fail_cp175_mc(v: View):
+    envs = ("cartpole-175", "mountaincar")
+    return [
+        Part("the non-GDIR methods fail", ALL, tuple(unsolved_item(v, e, a) for e in envs for a in (GE, GEC, EC))),
+        Part("PPO solves", ALL, tuple(solved_item(v, e, p) for e in envs for p in PPO)),
+    ]
 
 
 @claim(
     "C18",
-    quote=(
-        "That said, for Cart Pole 175R, Go-Explore and Go-Explore-Count and their GDIR variants have a "
-        "lower first solve run than PPO,"
+    section=SECTION,
+    paragraph=REPEATED,
+    tables=(3, 36),
+    quote="That said, for Cart Pole 175R, Go-Explore and Go-Explore-Count and their GDIR variants have a lower first solve run than PPO,",
+    reading=(
+        "on Cart Pole 175R each of Go-Explore, Go-Explore GDIR, Go-Explore-Count and Go-Explore-Count GDIR first "
+        "solves in fewer runs than each PPO agent's 10-set mean."
     ),
-    where="Section 5.2, Repeated States/Actions (Table 3).",
-    strict=(
-        "on Cart Pole 175R each of Go-Explore, Go-Explore GDIR, Go-Explore-Count and Go-Explore-Count "
-        "GDIR has a lower first solve run than both PPO averages (PPO has no repeated-state variant; "
-        "its Cart Pole 175 sets stand for 175R, as in Table 3)."
+    notes=(
+        "PPO has no repeated-states run: Table 3's 175R cells repeat its Cart Pole 175 sets (contradictions.md), "
+        "so the comparison is with PPO on the plain environment."
     ),
-    ambiguity="none.",
     compare=lambda: [
         Comparison(
-            f"Go variants vs {LABEL[p]}, Cart Pole 175R",
+            f"Go variants vs {lab(p)}, Cart Pole 175R",
             tuple((("cartpole-175r", a, True), ("cartpole-175", p, False)) for a in (GE, GEG, GEC, GECG)),
         )
         for p in PPO
     ],
 )
-def cp175r_go_beat_ppo(v: View) -> Verdict:
-    ppo = min(v.first("cartpole-175r", p) for p in PPO)
-    fs = {LABEL[a]: v.first("cartpole-175r", a) for a in (GE, GEG, GEC, GECG)}
-    bad = [a for a, x in fs.items() if not x < ppo]
-    return _verdict(
-        not bad, {"first solve": _envmap(fs, _fs), "best PPO": _fmt(ppo), "not lower": ", ".join(bad) or "none"}
+def cp175r_go_beat_ppo(v: View):
+    return Part(
+        "lower than PPO", ALL, tuple(faster(v, "cartpole-175r", a, p) for a in (GE, GEG, GEC, GECG) for p in PPO)
     )
+
+
+@claim(
+    "C64",
+    section=SECTION,
+    paragraph=REPEATED,
+    tables=(30, 31, 32, 33, 34, 35),
+    quote="which highlights distinct repeated states could be helpful for tasks with repeated states.",
+    reading=(
+        "encoding repeated states as new states helps on Cart Pole for at least one Go-Explore variant and goal: "
+        "with R it first solves in fewer runs than without."
+    ),
+    notes=(
+        "'could be helpful' asserts a possibility. The evidence the sentence offers (175R against PPO) does not "
+        "compare R with no R; that comparison is made here, over all 18 pairs."
+    ),
+)
+def repeated_states_could_help(v: View):
+    items = [with_r_faster(v, e, a) for e in CARTPOLE_PLAIN for a in GO_EXPLORE]
+    return Part("R lowers the first solve run", SOME, tuple(items))
 
 
 @claim(
     "C19",
+    section=SECTION,
+    paragraph=REPEATED,
+    tables=(3, 39),
     quote="For Mountain Car Repeat, Go-Explore GDIR has a lower first solve run than PPO.",
-    where="Section 5.2, Repeated States/Actions (Table 3).",
-    strict=("Go-Explore GDIR's first solve run on Mountain Car Repeat is lower than both PPO agents' 10-set averages."),
-    ambiguity="none.",
-    compare=lambda: [
-        Comparison(
-            f"Go-Explore GDIR vs {LABEL[p]}, Mountain Car Repeat",
-            ((("mountaincar-repeat", GEG, True), ("mountaincar-repeat", p, False)),),
-        )
-        for p in PPO
-    ],
+    reading="on Mountain Car Repeat, Go-Explore GDIR first solves in fewer runs than each PPO agent's 10-set mean.",
+    compare=lambda: _vs_ppo("mountaincar-repeat", GEG),
 )
-def mcr_ge_gdir_beats_ppo(v: View) -> Verdict:
-    mine = v.first("mountaincar-repeat", GEG)
-    ppo = {LABEL[p]: v.first("mountaincar-repeat", p) for p in PPO}
-    return _verdict(all(mine < x for x in ppo.values()), {"Go-Explore GDIR": _fs(mine), "PPO averages": _envmap(ppo)})
+def mcr_ge_gdir_beats_ppo(v: View):
+    return Part("lower than PPO", ALL, tuple(faster(v, "mountaincar-repeat", GEG, p) for p in PPO))
+
+
+@claim(
+    "C65",
+    section=SECTION,
+    paragraph="Improving PPO performance",
+    tables=(36, 39),
+    quote="PPO solves the environments even with a continuous state space,",
+    reading=(
+        "PPO on the continuous state solves each environment it is run on (Cart Pole 50, 100, 175, Mountain Car, "
+        "Mountain Car Repeat) in at least one of its 10 sets (its mean is a number, not '-')."
+    ),
+    notes="The sets solved are given: 'solves' for a 10-set agent is the paper's own convention (an average, not '-').",
+)
+def ppo_continuous_solves(v: View):
+    return ppo_solves(v, PPO_ENVS, ("ppo-continuous",))
 
 
 @claim(
     "C20",
-    quote=(
-        "With discretized binning of the continuous states, PPO performs even better, highlighting the "
-        "usefulness of abstracting state space."
+    section=SECTION,
+    paragraph="Improving PPO performance",
+    tables=(3, 36, 39),
+    quote="With discretized binning of the continuous states, PPO performs even better, highlighting the usefulness of abstracting state space.",
+    reading=(
+        "in every PPO environment (Cart Pole 50, 100, 175, Mountain Car, Mountain Car Repeat), PPO on the "
+        "discretized state first solves in fewer runs (10-set mean) than PPO on the continuous state."
     ),
-    where="Section 5.2, Improving PPO performance (Tables 3, 36, 39; repeated in Appendices I, J).",
-    strict=(
-        "in every PPO environment (Cart Pole 50, 100, 175, Mountain Car, Mountain Car Repeat), PPO on "
-        "the discretized state has a lower 10-set average first solve run than PPO on the continuous "
-        "state."
+    compare=comparison(
+        "PPO discretized vs continuous (sets)",
+        tuple(((e, "ppo-discrete", False), (e, "ppo-continuous", False)) for e in PPO_ENVS),
     ),
-    ambiguity=('"performs even better" could be on balance; the environments where it is not better are listed.'),
-    compare=lambda: [
-        Comparison(
-            "PPO discretized vs continuous (sets)",
-            tuple(((e, "ppo-discrete", False), (e, "ppo-continuous", False)) for e in PPO_ENVS),
-        )
-    ],
 )
-def ppo_discretized_better(v: View) -> Verdict:
-    rows = {e: (v.first(e, "ppo-discrete"), v.first(e, "ppo-continuous")) for e in PPO_ENVS}
-    bad = [e for e, (d, c) in rows.items() if not d < c]
-    return _verdict(
-        not bad,
-        {
-            "discretized vs continuous": ", ".join(f"{e} {_fmt(d)} vs {_fmt(c)}" for e, (d, c) in rows.items()),
-            "not better": ", ".join(bad) or "none",
-        },
-    )
+def ppo_discretized_better(v: View):
+    return ppo_discretized(v, PPO_ENVS)

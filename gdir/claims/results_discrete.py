@@ -13,266 +13,360 @@ from gdir.claims.common import (
     GEC,
     GECG,
     GEG,
-    LABEL,
+    LEARNERS,
     NIM,
-    TABLE1_AGENTS,
-    TD_Q,
+    TABLE_AGENTS,
     TWINS,
     UNWALLED,
     WALLED,
-    _best,
-    _pairs,
+    comparison,
+    faster,
+    finite_min,
+    lab,
+    lower,
+    solved_item,
+    strict_best,
+    tie_as_for,
+    twin_pairs,
+    unsolved_item,
 )
-from gdir.claims.engine import (
-    Comparison,
-    Verdict,
-    _envmap,
-    _fmt,
-    _fs,
-    _verdict,
-    claim,
-)
-from gdir.claims.names import (
-    default_replay,
-)
-from gdir.claims.views import (
-    View,
-)
+from gdir.claims.engine import ALL, MOST, TREND, Part, _fmt, check, claim, compare, fs
+from gdir.claims.views import View
 
-
-@claim(
-    "C03",
-    quote=(
-        "Overall, Explore-Count GDIR performs the best, with a first solve run of 1 or 2 for most "
-        "environments, except for Towers of Hanoi with 7 disks where it needs 10."
-    ),
-    where="Section 5.1, First Solve (Table 1).",
-    strict=(
-        "Explore-Count GDIR's first solve run is 1 or 2 in every discrete environment but Hanoi 7, and "
-        "exactly 10 in Hanoi 7."
-    ),
-    ambiguity=('"most environments ... except" names one exception, so every other environment is read as 1 or 2.'),
-)
-def ec_gdir_first_solve_1_or_2(v: View) -> Verdict:
-    fs = {e: v.first(e, ECG) for e in DISCRETE}
-    bad = [e for e in DISCRETE if e != "hanoi-7" and fs[e] not in (1, 2)]
-    ok = not bad and fs["hanoi-7"] == 10
-    return _verdict(ok, {"Explore-Count GDIR first solve": _envmap(fs, _fs), "not 1 or 2": ", ".join(bad) or "none"})
+SECTION = "5.1 Discrete state environments"
+FIRST = "First Solve"
+STEPS = "Minimum Steps"
 
 
 @claim(
     "C04",
-    quote=(
-        "Overall, Explore-Count GDIR performs the best, with a first solve run of 1 or 2 for most "
-        "environments, except for Towers of Hanoi with 7 disks where it needs 10."
-    ),
-    where="Section 5.1, First Solve (Table 1).",
-    strict=(
-        "in every discrete environment no agent of Table 1 has a lower first solve run than "
-        "Explore-Count GDIR (ties allowed)."
-    ),
-    ambiguity=(
-        '"performs the best" overall could tolerate an environment where another agent is faster; the '
-        "strict reading tolerates none."
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(1,),
+    quote="Overall, Explore-Count GDIR performs the best,",
+    reading=(
+        "over the 11 discrete environments, Explore-Count GDIR has the lowest first solve run of Table 1 (the "
+        "learning runs: TD/Q by their Train rows): strictly lowest counts for, shared lowest a tie, beaten against; "
+        "'overall' over unnamed environments: more environments for than against."
     ),
     compare=lambda: [
-        Comparison(
-            f"Explore-Count GDIR vs {LABEL[a]}, discrete",
-            tuple(((e, ECG, True), (e, a, default_replay(a))) for e in DISCRETE),
-        )
+        c
         for a in (GECG, EC)
+        for c in comparison(
+            f"Explore-Count GDIR vs {lab(a)}, discrete", tuple(((e, ECG, True), (e, a, True)) for e in DISCRETE)
+        )()
     ],
 )
-def ec_gdir_best_first_solve(v: View) -> Verdict:
-    beaten = {}
-    for e in DISCRETE:
-        m, who = _best(v, e, TABLE1_AGENTS)
-        mine = v.first(e, ECG)
-        if mine > m:
-            beaten[e] = f"{_fs(mine)} vs {', '.join(LABEL[a] for a in who)} {_fs(m)}"
-    return _verdict(not beaten, {"beaten in": "; ".join(f"{e}: {t}" for e, t in beaten.items()) or "none"})
+def ec_gdir_best_first_solve(v: View):
+    return Part(
+        "Explore-Count GDIR first solves before every other agent",
+        TREND,
+        tuple(strict_best(v, e, ECG, LEARNERS) for e in DISCRETE),
+    )
+
+
+@claim(
+    "C03",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(1,),
+    quote="with a first solve run of 1 or 2 for most environments, except for Towers of Hanoi with 7 disks where it needs 10.",
+    reading=(
+        "(a) Explore-Count GDIR's first solve run is 1 or 2 in most (more than half) of the 10 discrete "
+        "environments other than Hanoi 7; (b) it is 10 in Hanoi 7."
+    ),
+    notes="'most ... except' names one exception; the others are counted, not required.",
+)
+def ec_gdir_first_solve_1_or_2(v: View):
+    others = [e for e in DISCRETE if e != "hanoi-7"]
+    a = [
+        check(f"{e}: Explore-Count GDIR", v.first(e, ECG) in (1, 2), f"first solve {fs(v.first(e, ECG))}")
+        for e in others
+    ]
+    h = v.first("hanoi-7", ECG)
+    return [
+        Part("first solve run 1 or 2", MOST, tuple(a)),
+        Part(
+            "Hanoi 7 needs 10",
+            ALL,
+            (check("hanoi-7: Explore-Count GDIR", h == 10, f"first solve {fs(h)}, the sentence: 10"),),
+        ),
+    ]
 
 
 @claim(
     "C05",
-    quote=("Go-Explore-Count GDIR also does very well, except that it does not solve Towers of Hanoi with 7 disks."),
-    where="Section 5.1, First Solve (Table 1).",
-    strict=("Go-Explore-Count GDIR solves every discrete environment except Hanoi 7, and does not solve Hanoi 7."),
-    ambiguity='"does very well" is read only as "solves".',
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(1,),
+    quote="Go-Explore-Count GDIR also does very well, except that it does not solve Towers of Hanoi with 7 disks.",
+    reading=("(a) Go-Explore-Count GDIR solves every discrete environment but Hanoi 7; (b) it does not solve Hanoi 7."),
+    notes="'does very well' is read as 'solves', as the paragraph itself uses 'do not perform well ... failing to solve'.",
 )
-def gec_gdir_all_but_hanoi7(v: View) -> Verdict:
-    solved = {e: v.solved(e, GECG) for e in DISCRETE}
-    unsolved = [e for e, s in solved.items() if not s]
-    return _verdict(unsolved == ["hanoi-7"], {"unsolved": ", ".join(unsolved) or "none"})
+def gec_gdir_all_but_hanoi7(v: View):
+    a = [solved_item(v, e, GECG) for e in DISCRETE if e != "hanoi-7"]
+    return [Part("solves", ALL, tuple(a)), Part("does not solve Hanoi 7", ALL, (unsolved_item(v, "hanoi-7", GECG),))]
 
 
 @claim(
     "C06",
-    quote=(
-        "Even without GDIR, Explore-Count and Go-Explore-Count still perform well, but may require "
-        "slightly more runs for first solve."
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(1,),
+    quote="Even without GDIR, Explore-Count and Go-Explore-Count still perform well, but may require slightly more runs for first solve.",
+    reading=(
+        "(a) still perform well: Explore-Count and Go-Explore-Count without GDIR solve every discrete environment "
+        "their GDIR twin solves; (b) may require more runs: in at least one environment the variant without GDIR "
+        "first solves later than its twin."
     ),
-    where="Section 5.1, First Solve (Table 1).",
-    strict=(
-        "for Explore-Count and Go-Explore-Count in every discrete environment, the variant without GDIR "
-        "solves wherever its GDIR twin does, and never needs fewer runs."
-    ),
-    ambiguity='"slightly" is not quantified; the largest gap is given.',
-    compare=lambda: [Comparison("GDIR vs no GDIR (count variants), discrete", _pairs(DISCRETE, TWINS[1:]))],
+    notes="'slightly' is not quantified: the largest extra number of runs is given.",
+    compare=comparison("GDIR vs no GDIR (count variants), discrete", twin_pairs(DISCRETE, TWINS[1:])),
 )
-def count_without_gdir_more_runs(v: View) -> Verdict:
-    fewer, unsolved, gap = [], [], 0.0
-    for e in DISCRETE:
-        for g, n in TWINS[1:]:
-            a, b = v.first(e, g), v.first(e, n)
-            if v.solved(e, g) and not v.solved(e, n):
-                unsolved.append(f"{e} {LABEL[n]}")
-            elif b < a:
-                fewer.append(f"{e} {LABEL[n]} {_fs(b)} vs {_fs(a)}")
-            elif v.solved(e, n):
-                gap = max(gap, b - a)
-    return _verdict(
-        not fewer and not unsolved,
-        {
-            "unsolved without GDIR where GDIR solves": ", ".join(unsolved) or "none",
-            "fewer runs without GDIR": ", ".join(fewer) or "none",
-            "largest extra runs": _fmt(gap),
-        },
-    )
+def count_without_gdir_more_runs(v: View):
+    well, more, gap = [], [], 0.0
+    for g, n in TWINS[1:]:
+        for e in DISCRETE:
+            if v.solved(e, g):
+                well.append(
+                    check(
+                        f"{e}: {lab(n)}, where its GDIR twin solves", v.solved(e, n), f"first solve {fs(v.first(e, n))}"
+                    )
+                )
+            more.append(faster(v, e, g, n, label=f"{e}: {lab(n)} needs more runs than {lab(g)}"))
+            if v.solved(e, n) and v.solved(e, g):
+                gap = max(gap, v.first(e, n) - v.first(e, g))
+    return [
+        Part("solves where the GDIR twin solves", ALL, tuple(well)),
+        Part("more runs without GDIR", "some", tuple(more), note=f"largest extra runs where both solve: {gap:g}"),
+    ]
 
 
 @claim(
     "C07",
+    section=SECTION,
+    paragraph=FIRST,
+    tables=(1,),
     quote=(
-        "Random, TD-Learning, Q-Learning and Go-Explore do not perform well for complex environments "
-        "like Walled Maze, Towers of Hanoi, Nim, often failing to solve the environments."
+        "Random, TD-Learning, Q-Learning and Go-Explore do not perform well for complex environments like Walled "
+        "Maze, Towers of Hanoi, Nim, often failing to solve the environments."
     ),
-    where="Section 5.1, First Solve (Table 1).",
-    strict=(
-        "each of Random, TD-Learning (Train, Test), Q-Learning (Train, Test) and Go-Explore (without "
-        "GDIR) leaves the majority of the 8 walled-maze, Hanoi and Nim environments unsolved."
+    reading=(
+        "each of Random, TD-Learning (Train, Test), Q-Learning (Train, Test) and Go-Explore leaves most (more than "
+        "half) of the 8 walled-maze, Hanoi and Nim environments unsolved."
     ),
-    ambiguity='"often" is read as "in the majority".',
 )
-def baselines_fail_complex(v: View) -> Verdict:
-    agents = ("random",) + TD_Q + (GE,)
-    counts = {a: sum(not v.solved(e, a) for e in COMPLEX) for a in agents}
-    ok = all(c > len(COMPLEX) / 2 for c in counts.values())
-    return _verdict(ok, {"unsolved of 8": ", ".join(f"{LABEL[a]} {c}" for a, c in counts.items())})
+def baselines_fail_complex(v: View):
+    items = []
+    for a in ("random", "td-train", "td-test", "q-train", "q-test", GE):
+        n = sum(not v.solved(e, a) for e in COMPLEX)
+        items.append(
+            check(
+                f"{lab(a)}",
+                n > len(COMPLEX) / 2,
+                f"{n} of {len(COMPLEX)} complex environments unsolved",
+            )
+        )
+    return Part("often failing to solve", ALL, tuple(items))
 
 
 @claim(
     "C08",
+    section=SECTION,
+    paragraph=STEPS,
+    tables=(2,),
     quote="In terms of minimum steps, Explore-Count GDIR performs the best for Walled Maze and Nim.",
-    where="Section 5.1, Minimum Steps (Table 2).",
-    strict=(
-        "in each walled maze and each Nim, no agent of Table 2 has lower minimum steps than "
-        "Explore-Count GDIR (ties allowed), and Explore-Count GDIR solves it."
+    reading=(
+        "in each walled maze and each Nim, Explore-Count GDIR has the lowest minimum steps of Table 2, strictly "
+        "(a shared lowest is a tie, not 'the best')."
     ),
-    ambiguity='ties (all solvers of Nim reach the same minimum) count as "best".',
+    lenient=(
+        "a shared lowest counts as the best",
+        lambda v: Part(
+            "no agent has lower minimum steps",
+            ALL,
+            tuple(tie_as_for(strict_best(v, e, ECG, TABLE_AGENTS, "steps_min")) for e in WALLED + NIM),
+        ),
+    ),
 )
-def ec_gdir_min_steps_walled_nim(v: View) -> Verdict:
-    beaten = {}
-    for e in WALLED + NIM:
-        m, who = _best(v, e, TABLE1_AGENTS, "steps_min")
-        mine = v.stat(e, ECG, "steps_min")
-        if math.isnan(mine) or mine > m:
-            beaten[e] = f"{_fmt(mine)} vs {', '.join(LABEL[a] for a in who)} {_fmt(m)}"
-    return _verdict(not beaten, {"beaten in": "; ".join(f"{e}: {t}" for e, t in beaten.items()) or "none"})
+def ec_gdir_min_steps_walled_nim(v: View):
+    return Part(
+        "lowest minimum steps", ALL, tuple(strict_best(v, e, ECG, TABLE_AGENTS, "steps_min") for e in WALLED + NIM)
+    )
+
+
+def _td_best_row(v: View, e: str) -> float:
+    return finite_min(v.stat(e, a, "steps_min") for a in ("td-train", "td-test"))
+
+
+def _td_best(v: View, lenient: bool):
+    items = []
+    others = [a for a in TABLE_AGENTS if not a.startswith("td-")]
+    for e in UNWALLED:
+        best = finite_min(v.stat(e, a, "steps_min") for a in others)
+        who = [lab(a) for a in others if v.stat(e, a, "steps_min") == best]
+        item = compare(f"{e}: TD-Learning's better row vs the best other ({', '.join(who)})", _td_best_row(v, e), best)
+        items.append(tie_as_for(item) if lenient else item)
+    return Part("TD-Learning has the lowest minimum steps", ALL, tuple(items))
 
 
 @claim(
     "C09",
+    section=SECTION,
+    paragraph=STEPS,
+    tables=(2,),
     quote="For simple environments like Unwalled Maze, TD-Learning performs the best.",
-    where="Section 5.1, Minimum Steps (Table 2).",
-    strict=(
-        "in each unwalled maze, the better TD-Learning row (Train or Test) has minimum steps not above "
-        "any other agent of Table 2."
+    reading=(
+        "in each unwalled maze, TD-Learning's better row (its Test row: the greedy policy) has the lowest minimum "
+        "steps of Table 2, strictly (a tie with another agent is not 'the best')."
     ),
-    ambiguity="the paragraph is about minimum steps; TD-Learning's best row is its Test row.",
+    notes="The paragraph is about minimum steps (efficiency), where the Test rows count.",
+    lenient=("a shared lowest counts as the best", lambda v: _td_best(v, True)),
 )
-def td_min_steps_unwalled(v: View) -> Verdict:
-    rows, bad = {}, []
-    for e in UNWALLED:
-        td = min(
-            (v.stat(e, a, "steps_min") for a in ("td-train", "td-test")), key=lambda x: math.inf if math.isnan(x) else x
-        )
-        m, who = _best(v, e, TABLE1_AGENTS, "steps_min")
-        rows[e] = f"TD {_fmt(td)}, best {_fmt(m)} ({', '.join(LABEL[a] for a in who)})"
-        if math.isnan(td) or td > m:
-            bad.append(e)
-    return _verdict(
-        not bad, {"min steps": "; ".join(f"{e}: {t}" for e, t in rows.items()), "TD not best": ", ".join(bad) or "none"}
-    )
+def td_min_steps_unwalled(v: View):
+    return _td_best(v, False)
+
+
+_SMALL = ("unwalled-maze-10", "walled-maze-10", "hanoi-3", "nim-11")
+
+
+@claim(
+    "C59",
+    section=SECTION,
+    paragraph=STEPS,
+    tables=(2,),
+    quote="This highlights that traditional RL algorithms perform efficiently if the state space is small,",
+    reading=(
+        "in the smallest environment of each discrete family (Unwalled and Walled Maze 10x10, Hanoi 3, Nim 11), "
+        "TD-Learning and Q-Learning (their better row) reach the lowest minimum steps of Table 2 (a tie with the "
+        "lowest is efficient)."
+    ),
+    notes="'small' is read as the smallest instance of each family (at most 100 states).",
+)
+def traditional_efficient_small(v: View):
+    items = []
+    for e in _SMALL:
+        best = finite_min(v.stat(e, a, "steps_min") for a in TABLE_AGENTS)
+        for name, rows in (("TD-Learning", ("td-train", "td-test")), ("Q-Learning", ("q-train", "q-test"))):
+            mine = finite_min(v.stat(e, a, "steps_min") for a in rows)
+            items.append(
+                check(
+                    f"{e}: {name} (better row) vs the lowest of Table 2",
+                    not math.isnan(mine) and mine <= best,
+                    f"{_fmt(mine)} vs {_fmt(best)}",
+                )
+            )
+    return Part("traditional RL efficient in small environments", ALL, tuple(items))
+
+
+@claim(
+    "C60",
+    section=SECTION,
+    paragraph=STEPS,
+    tables=(1, 2),
+    quote="but Explore-Count performs quite well too even in complex environments.",
+    reading=(
+        "in each of the 8 complex environments (walled mazes, Hanoi, Nim), Explore-Count (without GDIR) solves, and "
+        "no agent without GDIR has lower minimum steps (a tie is fine: 'quite well' is not a superlative)."
+    ),
+)
+def ec_quite_well_complex(v: View):
+    no_gdir = [a for a in TABLE_AGENTS if not a.endswith("-gdir") and a != EC]
+    items = []
+    for e in COMPLEX:
+        best = finite_min(v.stat(e, a, "steps_min") for a in no_gdir)
+        mine = v.stat(e, EC, "steps_min")
+        ok = not math.isnan(mine) and (math.isnan(best) or mine <= best)
+        items.append(check(f"{e}: Explore-Count vs the lowest without GDIR", ok, f"{_fmt(mine)} vs {_fmt(best)}"))
+    return Part("Explore-Count solves efficiently", ALL, tuple(items))
+
+
+_GO_PAIRS = ((GE, EC), (GEG, ECG), (GEC, EC), (GECG, ECG))
+
+
+def _go_higher(v: View):
+    items = []
+    for e in DISCRETE:
+        for go, ec in _GO_PAIRS:
+            if v.solved(e, go) and v.solved(e, ec):
+                items.append(lower(v, e, ec, go, "steps_min", label=f"{e}: {lab(go)} higher than {lab(ec)}"))
+    return items
 
 
 @claim(
     "C10",
-    quote=(
-        "Go variants (Go-Explore, Go-Explore-Count) do not perform very efficiently, often having higher minimum steps."
+    section=SECTION,
+    paragraph=STEPS,
+    tables=(2,),
+    quote="Go variants (Go-Explore, Go-Explore-Count) do not perform very efficiently, often having higher minimum steps.",
+    reading=(
+        "over the discrete environments and GDIR settings where a Go variant and Explore-Count (the variant without "
+        "the 'Go' step, same GDIR setting) both solve, the Go variant has higher minimum steps in most (more than "
+        "half) of the pairs; an equal pair is not 'higher'."
     ),
-    where="Section 5.1, Minimum Steps (Table 2).",
-    strict=(
-        "over the discrete environments and GDIR settings where a Go variant and the Explore-Count "
-        "agent of the same GDIR setting both solve, the Go variant has higher minimum steps in the "
-        "majority of pairs."
+    notes="'higher' than what is not said; the comparison is with Explore-Count. Every solver of Hanoi 3 and Nim reaches the same minimum.",
+    lenient=(
+        "'often' as a tendency: more pairs higher than lower, ties set aside",
+        lambda v: Part("higher minimum steps", TREND, tuple(_go_higher(v))),
     ),
-    ambiguity=(
-        '"higher" than what is not said; the comparison is with Explore-Count, the variant without the '
-        '"Go" step. "often" = majority; "often" as "frequently" would accept exactly half, and ties '
-        "(every solver of Hanoi 3 and Nim reaches the optimum) decide it."
+    compare=comparison(
+        "Explore-Count vs Go variants (min steps), discrete",
+        tuple(((e, ec, True), (e, go, True)) for e in DISCRETE for go, ec in _GO_PAIRS),
+        "steps_min",
     ),
-    compare=lambda: [
-        Comparison(
-            "Explore-Count vs Go variants (min steps), discrete",
-            tuple(
-                ((e, ec, True), (e, go, True))
-                for e in DISCRETE
-                for go, ec in ((GE, EC), (GEG, ECG), (GEC, EC), (GECG, ECG))
-            ),
-            metric="steps_min",
-        )
-    ],
 )
-def go_variants_higher_min_steps(v: View) -> Verdict:
-    higher = equal = lower = 0
-    for e in DISCRETE:
-        for go, ec in ((GE, EC), (GEG, ECG), (GEC, EC), (GECG, ECG)):
-            a, b = v.stat(e, go, "steps_min"), v.stat(e, ec, "steps_min")
-            if math.isnan(a) or math.isnan(b):
-                continue
-            higher += a > b
-            equal += a == b
-            lower += a < b
-    n = higher + equal + lower
-    return _verdict(
-        n > 0 and higher > n / 2, {"Go variant higher / equal / lower": f"{higher} / {equal} / {lower} of {n} pairs"}
-    )
+def go_variants_higher_min_steps(v: View):
+    return Part("higher minimum steps", MOST, tuple(_go_higher(v)))
+
+
+@claim(
+    "C61",
+    section=SECTION,
+    paragraph='Problems with jumping to the "Go" state',
+    tables=(1,),
+    quote="Go-Explore does not perform well and often does not solve the environments.",
+    reading="Go-Explore, with and without GDIR, leaves most (more than half) of its 22 (environment, GDIR setting) cells of Table 1 unsolved.",
+)
+def go_explore_often_unsolved(v: View):
+    return Part("unsolved", MOST, tuple(unsolved_item(v, e, a) for a in (GE, GEG) for e in DISCRETE))
+
+
+def _gec_vs_ge(v: View):
+    return [faster(v, e, c, g) for c, g in ((GEC, GE), (GECG, GEG)) for e in DISCRETE]
+
+
+def _gec_lenient(v: View):
+    items = []
+    for c, g in ((GEC, GE), (GECG, GEG)):
+        sc, sg = sum(v.solved(e, c) for e in DISCRETE), sum(v.solved(e, g) for e in DISCRETE)
+        slower = [e for e in DISCRETE if v.first(e, c) > v.first(e, g)]
+        items.append(
+            check(
+                f"{lab(c)} vs {lab(g)}",
+                sc > sg and not slower,
+                f"solves {sc} vs {sg}; slower in {', '.join(slower) or 'none'}",
+            )
+        )
+    return Part("solves more, nowhere slower", ALL, tuple(items))
 
 
 @claim(
     "C11",
+    section=SECTION,
+    paragraph='Problems with jumping to the "Go" state',
+    tables=(1,),
     quote=(
-        "That said, with a more efficient exploration policy using count-based methods, "
-        'Go-Explore-Count mitigates the issues of jumping to the "Go" state and does quite well for the '
-        "environments."
+        "That said, with a more efficient exploration policy using count-based methods, Go-Explore-Count mitigates "
+        'the issues of jumping to the "Go" state and does quite well for the environments.'
     ),
-    where='Section 5.1, Problems with jumping to the "Go" state.',
-    strict=(
-        "with and without GDIR, Go-Explore-Count solves more discrete environments than Go-Explore and "
-        "is nowhere slower to first solve."
+    reading=(
+        "with and without GDIR, Go-Explore-Count first solves each discrete environment in fewer runs than "
+        "Go-Explore (the same agent with a random explore policy); both unsolved is a tie."
     ),
-    ambiguity='"does quite well" is read as "solves more, never slower".',
-    compare=lambda: [
-        Comparison("Go-Explore-Count vs Go-Explore, discrete", _pairs(DISCRETE, ((GEC, GE), (GECG, GEG))))
-    ],
+    lenient=("Go-Explore-Count solves more environments and is nowhere slower", _gec_lenient),
+    compare=comparison(
+        "Go-Explore-Count vs Go-Explore, discrete",
+        tuple(((e, c, True), (e, g, True)) for e in DISCRETE for c, g in ((GEC, GE), (GECG, GEG))),
+    ),
 )
-def gec_mitigates_go(v: View) -> Verdict:
-    nums, ok = {}, True
-    for c, g in ((GEC, GE), (GECG, GEG)):
-        sc = sum(v.solved(e, c) for e in DISCRETE)
-        sg = sum(v.solved(e, g) for e in DISCRETE)
-        slower = [e for e in DISCRETE if v.first(e, c) > v.first(e, g)]
-        nums[f"{LABEL[c]} vs {LABEL[g]}"] = f"solves {sc} vs {sg} of 11; slower in {', '.join(slower) or 'none'}"
-        ok = ok and sc > sg and not slower
-    return _verdict(ok, nums)
+def gec_mitigates_go(v: View):
+    return Part("Go-Explore-Count first solves earlier", ALL, tuple(_gec_vs_ge(v)))

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from gdir.claims.engine import BUDGET, Comparison, _true
-from gdir.claims.views import INSTANCED_FAMILIES, own_repetitions, records
+from gdir.claims.views import instance_numbers, own_repetitions, records
 
 REPS = 2000
 SEED = 0
@@ -47,28 +47,31 @@ def _metric(rec, metric: str) -> float:
 
 
 def score_tables(frame, metric: str) -> dict:
-    """``{axis: (table, invariant)}`` for ``metric``: per cell key, its value per run (trial k
-    at instance 1 for ``seeds``; instance S at trial 0 for ``instances``)."""
-    out = {}
+    """``{axis: (table, invariant)}`` for ``metric``: per cell key, its value per run.
+
+    ``seeds``: run k = trial k at instance 1 (PPO: set k; random range: its paper trial k), and
+    ``invariant`` the value of a seed-invariant cell (the same in every run).  ``instances``:
+    run j = instance draw j at trial 0 (:func:`gdir.claims.views.instance_view`); a PPO cell,
+    which has no instance cells, is held at its paper instance: its runs are its 10 sets.
+    """
     recs = records(frame)
-    for axis in ("seeds", "instances"):
-        table: dict[tuple, dict[int, float]] = {}
-        invariant: dict[tuple, float] = {}
-        for rec in recs:
-            key = (rec["env_base"], rec["agent"], bool(rec["replay"]))
-            val = _metric(rec, metric)
-            if axis == "seeds":
-                if rec["instance"] != 1:
-                    continue
-                table.setdefault(key, {})[rec["trial"]] = val
-                if rec["trial"] == 0 and _true(rec.get("seed_invariant")) and not own_repetitions(rec["agent"]):
-                    invariant[key] = val
-            else:
-                if rec["trial"] != 0 or own_repetitions(rec["agent"]) or rec["env_family"] not in INSTANCED_FAMILIES:
-                    continue
-                table.setdefault(key, {})[rec["instance"]] = val
-        out[axis] = (table, invariant)
-    return out
+    draws = {e: {n: j + 1 for j, n in enumerate(v)} for e, v in instance_numbers(recs).items()}
+    with_instances = {(r["env_base"], r["agent"]) for r in recs if r["instance"] >= 2}
+    seeds: dict[tuple, dict[int, float]] = {}
+    invariant: dict[tuple, float] = {}
+    inst: dict[tuple, dict[int, float]] = {}
+    for rec in recs:
+        key = (rec["env_base"], rec["agent"], bool(rec["replay"]))
+        val = _metric(rec, metric)
+        if rec["instance"] == 1:
+            seeds.setdefault(key, {})[rec["trial"]] = val
+            if rec["trial"] == 0 and _true(rec.get("seed_invariant")) and not own_repetitions(rec["agent"]):
+                invariant[key] = val
+            if own_repetitions(rec["agent"]) and rec["env_base"] in draws and (key[0], key[1]) not in with_instances:
+                inst.setdefault(key, {})[rec["trial"]] = val  # held at the paper instance
+        elif rec["trial"] == 0 and not own_repetitions(rec["agent"]):
+            inst.setdefault(key, {})[draws[rec["env_base"]][rec["instance"]]] = val
+    return {"seeds": (seeds, invariant), "instances": (inst, {})}
 
 
 def scores(tables: dict, comp: Comparison, axis: str):

@@ -39,8 +39,6 @@ PUBLISHED = ROOT / "paper_tables" / "published"
 CLEAN_ROOT = "results-clean-r100"
 #: PPO sets (Tables 36, 39) and random-range trials (Tables 20-24) per cell.
 REPETITIONS = 10
-#: Environments with more than one instance (``-lS`` / ``-sS``); the others have one.
-INSTANCED_FAMILIES = ("unwalled-maze", "cartpole", "mountaincar")
 
 FRAME_COLUMNS = (
     "cell_id",
@@ -146,7 +144,7 @@ class View:
     have exactly one row.  ``accessed`` records the cell keys a claim asked for.
     """
 
-    def __init__(self, frame, label: str = "", varied: frozenset = frozenset()):
+    def __init__(self, frame, label: str = "", varied: frozenset = frozenset(), held: frozenset = frozenset()):
         self.rows: dict[tuple, list[dict]] = {}
         seen: set[tuple] = set()
         for rec in records(frame):
@@ -166,7 +164,20 @@ class View:
             rows.sort(key=lambda r: (r["trial"], r["instance"]))
         self.label = label
         self.varied = varied
+        #: Cells kept at their paper instance in an instance view (PPO: no instance cells).
+        self.held = held
         self.accessed: set[tuple] = set()
+        self._cache: dict[tuple, object] = {}
+
+    def has(self, env, agent, replay=None) -> bool:
+        """Whether the view holds the cell (complete, for the paper's repetitions)."""
+        k = self.key(env, agent, replay)
+        rows = self.rows.get(k)
+        return bool(rows) and (not own_repetitions(k[1]) or len(rows) >= REPETITIONS)
+
+    def envs(self) -> list[str]:
+        """The base env ids of the view's cells."""
+        return sorted({k[0] for k in self.rows})
 
     def key(self, env: str, agent: str, replay: bool | None = None) -> tuple:
         if is_ppo(agent):
@@ -189,10 +200,28 @@ class View:
         x = rec.get(col)
         return None if x is None or (isinstance(x, float) and math.isnan(x)) else float(x)
 
+    def _memo(self, what: str, env, agent, replay, col=None):
+        k = self.key(env, agent, replay)
+        self.accessed.add(k)
+        hit = self._cache.get((what, k, col))
+        if hit is not None:
+            return hit
+        rows = self.get(env, agent, replay)
+        if what == "first":
+            val = sum(self._budget(r) for r in rows) / len(rows)
+        elif what == "solved":
+            val = sum(self._num(r, "first_solve_run") is not None for r in rows), len(rows)
+        elif what == "count":
+            val = sum(self._num(r, "solve_count") for r in rows) / len(rows)
+        else:
+            vals = [x for x in (self._num(r, col) for r in rows) if x is not None]
+            val = sum(vals) / len(vals) if vals else math.nan
+        self._cache[(what, k, col)] = val
+        return val
+
     def first(self, env, agent, replay=None) -> float:
         """First solve run, unsolved = the run budget; PPO sets and random trials: their mean."""
-        rows = self.get(env, agent, replay)
-        return float(np.mean([self._budget(r) for r in rows]))
+        return self._memo("first", env, agent, replay)
 
     def _budget(self, r) -> float:
         b = self._num(r, "first_solve_run_budget")
@@ -203,21 +232,19 @@ class View:
 
     def solved(self, env, agent, replay=None) -> bool:
         """Solved at least once (PPO: in at least one set; random range: in at least one trial)."""
-        return any(self._num(r, "first_solve_run") is not None for r in self.get(env, agent, replay))
+        return self._memo("solved", env, agent, replay)[0] > 0
 
     def sets_solved(self, env, agent, replay=None) -> tuple[int, int]:
-        rows = self.get(env, agent, replay)
-        return sum(self._num(r, "first_solve_run") is not None for r in rows), len(rows)
+        return self._memo("solved", env, agent, replay)
 
     def solve_count(self, env, agent, replay=None) -> float:
-        return float(np.mean([self._num(r, "solve_count") for r in self.get(env, agent, replay)]))
+        """Runs solved of the 100 (PPO sets, random trials: their mean)."""
+        return self._memo("count", env, agent, replay)
 
     def stat(self, env, agent, col, replay=None) -> float:
         """steps_min / steps_max / steps_avg / first_solve_memory; NaN when unsolved; several
         rows (random-range trials): the mean over the solved ones (the paper's Avg rows)."""
-        vals = [self._num(r, col) for r in self.get(env, agent, replay)]
-        vals = [x for x in vals if x is not None]
-        return float(np.mean(vals)) if vals else math.nan
+        return self._memo("stat", env, agent, replay, col)
 
 
 # --- frames: synthetic rows, the published numbers, the results folders ------------------------
@@ -390,8 +417,20 @@ def seed_trials(frame) -> list[int]:
     )
 
 
+def instance_numbers(frame) -> dict[str, list[int]]:
+    """Per base env id, its instance numbers other than the paper's (``S >= 2``, trial 0),
+    in order: instance draw j of a view is the j-th of them."""
+    out: dict[str, set[int]] = {}
+    for r in _recs(frame):
+        if r["instance"] >= 2 and r["trial"] == 0:
+            out.setdefault(r["env_base"], set()).add(r["instance"])
+    return {e: sorted(v) for e, v in sorted(out.items())}
+
+
 def instances(frame) -> list[int]:
-    return sorted({r["instance"] for r in _recs(frame) if r["instance"] >= 2})
+    """Instance draws 1..n (n: the most instances any environment has)."""
+    counts = [len(v) for v in instance_numbers(frame).values()]
+    return list(range(1, max(counts) + 1)) if counts else []
 
 
 def _key(r) -> tuple:
@@ -415,10 +454,29 @@ def seed_view(frame, k: int):
     return rows, varied
 
 
-def instance_view(frame, s: int):
-    """Instance s (trial 0) in the instanced environments; the others keep their one instance."""
+def instance_view(frame, j: int):
+    """Instance draw j: in each environment that has instances, its j-th instance (trial 0) in
+    place of the paper's; the other environments keep their one instance.  A cell without
+    instance cells in an instanced environment (PPO: the sets are computed on the paper's
+    instance only) is held at its paper instance.
+
+    Returns ``(records, varied, held)``: the keys whose row is an instance row, and the keys
+    held at the paper instance.
+    """
     recs = _recs(frame)
-    inst = [r for r in recs if r["instance"] == s and r["trial"] == 0]
+    numbers = instance_numbers(recs)
+    wanted = {e: v[j - 1] for e, v in numbers.items() if len(v) >= j}
+    inst = [r for r in recs if r["trial"] == 0 and wanted.get(r["env_base"]) == r["instance"]]
     varied = {_key(r) for r in inst}
-    base = [r for r in paper_view(recs) if r["env_family"] not in INSTANCED_FAMILIES]
-    return inst + base, varied
+    rows, held = list(inst), set()
+    with_instances = {(x["env_base"], x["agent"]) for x in recs if x["instance"] >= 2}
+    for r in paper_view(recs):
+        k = _key(r)
+        if k in varied:
+            continue
+        if r["env_base"] not in numbers:
+            rows.append(r)  # one instance (walled maze, Hanoi, Nim)
+        elif own_repetitions(r["agent"]) and (r["env_base"], r["agent"]) not in with_instances:
+            rows.append(r)
+            held.add(k)
+    return rows, varied, held
