@@ -1,15 +1,15 @@
-"""What the claims need to know about environments and agents, in one place.
+"""What the claims need to know about environments and agents, read from the registry.
 
 The claims' sentences are paper data and name the paper's environments and agents
-(``walled-maze-100``, ``explore-count-gdir``).  Everything else (an environment's family and
-kind, an agent's label, its GDIR twin, which agents are tabular, Go-Explore variants or PPO)
-comes from the project's records through this module only, so that the claims follow the
-registry (:mod:`gdir.registry`) with one edit here.
+(``walled-maze-100``, ``explore-count-gdir``); everything else (an environment's family and
+kind, an agent's label and family, its GDIR twin, whether hippocampal replay applies) comes
+from :mod:`gdir.registry` through this module only.  The paper's grid (which cells feed which
+table) is paper data in :mod:`gdir.experiments`.
 """
 
 from __future__ import annotations
 
-from gdir.cell import GO_EXPLORE_AGENTS, PPO_AGENTS, TABULAR_AGENTS, agent_has_replay
+from gdir import registry
 from gdir.experiments import AGENT_ROWS, AGENT_TABLES, PPO_TABLES, RANDOM_TABLES, ppo_env
 
 __all__ = [
@@ -30,55 +30,40 @@ __all__ = [
     "ppo_env",
 ]
 
-#: Environment families in the paper's order, and their kind.
-_FAMILIES = (
-    ("unwalled-maze", "discrete"),
-    ("walled-maze", "discrete"),
-    ("hanoi", "discrete"),
-    ("nim", "discrete"),
-    ("cartpole", "continuous"),
-    ("mountaincar", "continuous"),
-)
-
-_LABELS = dict((a, lab) for lab, a in AGENT_ROWS) | {
-    "ppo-discrete": "PPO (Discretized)",
-    "ppo-continuous": "PPO (Continuous)",
-}
+TABULAR_AGENTS: tuple[str, ...] = registry.agent_names("tabular")
+GO_EXPLORE_AGENTS: tuple[str, ...] = registry.agent_names("go-explore")
+PPO_AGENTS: tuple[str, ...] = registry.agent_names("ppo")
 
 
 def env_family(env: str) -> str:
-    """The family of a (base) env id: ``walled-maze-100`` -> ``walled-maze``."""
-    for fam, _ in _FAMILIES:
-        if env == fam or env.startswith(fam + "-"):
-            return fam
-    raise ValueError(f"no environment family for {env!r}")
+    """The family of an env id: ``walled-maze-100`` -> ``walled-maze``."""
+    return registry.lookup_env(env)[0].name
 
 
 def env_kind(env: str) -> str:
     """``discrete`` or ``continuous`` (the paper's two groups of environments)."""
-    return dict(_FAMILIES)[env_family(env)]
+    return registry.lookup_env(env)[0].kind
 
 
 def agent_label(agent: str) -> str:
     """The agent's label in the paper's words."""
-    if is_random_range(agent):
-        return f"Explore-Count random [-{agent.rsplit('-', 1)[1]},0]"
-    return _LABELS[agent]
+    return registry.agent_label(agent)
 
 
 def gdir_twins() -> tuple[tuple[str, str], ...]:
-    """``(agent with GDIR, the same agent without)`` for the Go-Explore variants."""
-    return tuple((a, a.removesuffix("-gdir")) for a in GO_EXPLORE_AGENTS if a.endswith("-gdir"))
+    """``(agent with GDIR, the same agent without)`` of every GDIR agent, in the paper's order."""
+    return registry.gdir_twins()
 
 
 def is_ppo(agent: str) -> bool:
-    return agent in PPO_AGENTS
+    return registry.agent(agent).family == "ppo"
 
 
 def is_random_range(agent: str) -> bool:
-    return agent.startswith("explore-count-random-")
+    """The random-range ablation (``explore-count-random-R``): a parametrised agent."""
+    return registry.agent(agent).pattern is not None
 
 
 def default_replay(agent: str) -> bool:
     """The replay setting of an agent's row in the replay tables (tabular and PPO: none)."""
-    return agent_has_replay(agent)
+    return registry.agent(agent).replay

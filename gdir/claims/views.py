@@ -271,7 +271,12 @@ def make_row(
     replay = default_replay(agent) if replay is None else replay
     if solve_count is None:
         solve_count = 0 if first_solve_run is None else 1
-    env_full = env if instance == 1 else f"{env}-{'l' if env.startswith('unwalled') else 's'}{instance}"
+    if instance == 1:
+        env_full = env
+    else:
+        from gdir import registry
+
+        env_full = f"{env}-{registry.env_family(env_family(env)).instance.letter}{instance}"
     return {
         "cell_id": f"{env_full}/{agent}/{'replay' if replay else 'no-replay'}/trial-{trial}",
         "root": root,
