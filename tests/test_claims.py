@@ -1,9 +1,7 @@
-"""The claims audit: every claim predicate on small synthetic frames (one true, one false case).
-
-Each frame holds exactly the cells the claim reads (``claim_cells``), filled by a hand-written
-function ``fill(env, agent, replay) -> make_row keyword arguments``; PPO cells get 10 identical
-sets, random-range cells 10 identical trials.  The expected verdict is written beside each case.
-"""
+"""The claims: every quote verbatim in the paper (strict under CI=true), the coverage of every
+sentence, each claim's verdict and counts on the paper's own numbers, predicates on small
+synthetic frames (one that holds, one that does not), the views, rliable's probability of
+improvement, rendering, and the renderer's errors and atomic write."""
 
 from __future__ import annotations
 
@@ -12,11 +10,183 @@ import pytest
 from conftest import REPO, require_file
 
 from gdir import claims as cl
-from gdir.claims import CONTINUOUS, EC, ECG, GE, GEC, GECG, GEG, PPO, make_row, to_frame
-
-PAPER = REPO.parent / "shared" / "paper" / "gdir-paper.txt"
+from gdir.claims import coverage, paper
+from gdir.claims.common import CONTINUOUS, COUNT_AGENTS, EC, ECG, GDIR_AGENTS, GEC, GECG, GEG, PPO
+from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS
+from gdir.claims.views import make_row, to_frame
 
 PUB = cl.published_frame()
+PAPER = REPO.parent / "shared" / "paper" / "gdir-paper.txt"
+
+
+def paper_text() -> str:
+    return require_file(PAPER, "the paper's text").read_text()
+
+
+# --- quotes and coverage -----------------------------------------------------------------------
+
+
+def test_quotes_are_verbatim_in_their_section():
+    """Every quote occurs verbatim (up to line breaks) in the paper, in the section it names;
+    under CI=true a missing paper fails this test instead of skipping it."""
+    text = paper_text()
+    whole = paper.normalise(text)
+    sections = paper.section_text(text)
+    for c in cl.claims():
+        assert c.quote in whole, f"{c.id}: not in the paper: {c.quote[:70]}"
+        assert c.quote in sections[c.section], f"{c.id}: not in {c.section}"
+
+
+def test_quote_check_fails_on_a_planted_typo():
+    sections = paper.section_text(paper_text())
+    c = cl.by_id("C07")
+    assert c.quote in sections[c.section] and c.quote.replace("Random", "Randm") not in sections[c.section]
+
+
+def test_coverage_lists_every_sentence_of_the_paper():
+    """sentences.tsv is the paper's segmentation, sentence for sentence, in order."""
+    got = [(e.section, e.text) for e in coverage.entries()]
+    want = [(s.section, s.text) for s in paper.sentences(paper_text())]
+    assert got == want
+
+
+def test_every_checkable_sentence_is_audited_and_every_claim_covered():
+    claims = cl.claims()
+    for e in coverage.entries():
+        quoted = coverage.claims_of(e, claims)
+        if e.status == coverage.CLAIM:
+            assert quoted, f"checkable but no claim: {e.text[:70]}"
+        else:
+            assert e.status in coverage.REASONS, e.status
+            assert not quoted, f"{[c.id for c in quoted]} quote a sentence marked {e.status}"
+    for c in claims:
+        hits = [e for e in coverage.entries() if c.section == e.section and c.quote in e.text]
+        assert len(hits) == 1, f"{c.id} lies in {len(hits)} sentences"
+    s = coverage.summary(claims)
+    assert s["sentences"] == s["checkable"] + s["ledger"] + s["not_checkable"]
+    assert s["checkable"] <= len(claims)
+
+
+def test_sentence_splitting():
+    assert paper.split_sentences("Ecoffet et al. (2019) did it. Then we did. See Fig. 1 here.") == [
+        "Ecoffet et al. (2019) did it.",
+        "Then we did.",
+        "See Fig. 1 here.",
+    ]
+
+
+# --- every claim on the paper's own numbers -----------------------------------------------------
+
+#: (verdict, (for, tie, against) of each part) on the published numbers, checked by hand against
+#: the tables for C01, C45, C47, C48, C52-C56, C61, C62, C06 and C91 (see the note of issue 17).
+PUBLISHED = {
+    "C01": ("holds with exceptions", ((20, 33, 4), (2, 0, 0))),
+    "C02": ("holds with exceptions", ((121, 17, 24), (1, 0, 0))),
+    "C47": ("holds with exceptions", ((23, 3, 0),)),
+    "C44": ("holds with exceptions", ((20, 33, 4), (2, 0, 0), (1, 0, 0))),
+    "C45": ("holds with exceptions", ((23, 3, 0), (24, 0, 2))),
+    "C46": ("holds with exceptions", ((67, 0, 21),)),
+    "C48": ("holds with exceptions", ((142, 0, 10),)),
+    "C49": ("holds", ((48, 0, 0),)),
+    "C50": ("holds with exceptions", ((12, 0, 5),)),
+    "C51": ("holds", ((5, 0, 0), (5, 0, 0))),
+    "C52": ("fails", ((23, 0, 25),)),
+    "C53": ("holds", ((3, 0, 0),)),
+    "C54": ("fails", ((1, 0, 1),)),
+    "C55": ("fails", ((1, 0, 2),)),
+    "C56": ("fails", ((1, 0, 2),)),
+    "C57": ("holds", ((6, 0, 0),)),
+    "C58": ("holds", ((10, 0, 0),)),
+    "C04": ("holds", ((1, 10, 0),)),
+    "C03": ("holds", ((10, 0, 0), (1, 0, 0))),
+    "C05": ("holds", ((10, 0, 0), (1, 0, 0))),
+    "C06": ("holds", ((21, 0, 0), (7, 15, 0))),
+    "C07": ("holds", ((6, 0, 0),)),
+    "C08": ("holds with exceptions", ((3, 3, 0),)),
+    "C09": ("holds with exceptions", ((2, 1, 0),)),
+    "C59": ("holds with exceptions", ((6, 0, 2),)),
+    "C60": ("holds with exceptions", ((7, 0, 1),)),
+    "C10": ("holds with exceptions", ((14, 14, 0),)),
+    "C61": ("holds", ((14, 0, 8),)),
+    "C11": ("holds with exceptions", ((20, 2, 0),)),
+    "C62": ("holds", ((9, 1, 2),)),
+    "C12": ("holds with exceptions", ((6, 2, 0),)),
+    "C13": ("holds", ((8, 0, 0),)),
+    "C14": ("holds", ((14, 0, 0),)),
+    "C15": ("holds with exceptions", ((7, 0, 1),)),
+    "C16": ("holds", ((10, 0, 0),)),
+    "C63": ("holds with exceptions", ((5, 1, 2),)),
+    "C17": ("holds", ((6, 0, 0), (4, 0, 0))),
+    "C18": ("holds", ((8, 0, 0),)),
+    "C64": ("holds", ((10, 5, 3),)),
+    "C19": ("holds", ((2, 0, 0),)),
+    "C65": ("holds", ((5, 0, 0),)),
+    "C20": ("holds with exceptions", ((4, 0, 1),)),
+    "C21": ("holds with exceptions", ((3, 0, 1),)),
+    "C22": ("holds with exceptions", ((3, 0, 1),)),
+    "C23": ("holds with exceptions", ((3, 0, 1),)),
+    "C24": ("holds", ((5, 0, 0), (5, 0, 0), (1, 0, 4))),
+    "C25": ("fails", ((0, 1, 0),)),
+    "C66": ("holds with exceptions", ((5, 1, 0),)),
+    "C26": ("holds", ((4, 0, 0),)),
+    "C27": ("holds with exceptions", ((2, 2, 0), (4, 0, 0))),
+    "C67": ("holds", ((3, 0, 1),)),
+    "C68": ("holds", ((4, 0, 0),)),
+    "C69": ("holds", ((4, 0, 0), (2, 2, 0))),
+    "C30": ("holds", ((20, 33, 4), (1, 0, 0))),
+    "C70": ("holds with exceptions", ((10, 10, 4),)),
+    "C71": ("holds", ((22, 31, 4),)),
+    "C31": ("holds", ((32, 5, 1), (1, 0, 0))),
+    "C32": ("fails", ((19, 1, 12), (0, 0, 1))),
+    "C72": ("holds with exceptions", ((23, 3, 0),)),
+    "C73": ("holds", ((6, 0, 2),)),
+    "C43": ("holds", ((1, 0, 0),)),
+    "C74": ("holds", ((19, 0, 0),)),
+    "C33": ("holds with exceptions", ((12, 2, 1),)),
+    "C75": ("holds", ((18, 0, 0),)),
+    "C76": ("holds", ((12, 1, 0), (12, 1, 0))),
+    "C28": ("holds", ((11, 1, 1),)),
+    "C29": ("holds", ((3, 0, 0),)),
+    "C34": ("holds", ((12, 0, 0),)),
+    "C77": ("holds", ((18, 0, 0),)),
+    "C78": ("holds", ((11, 2, 0), (12, 1, 0))),
+    "C79": ("holds", ((10, 2, 1),)),
+    "C80": ("holds with exceptions", ((3, 0, 1),)),
+    "C81": ("holds with exceptions", ((3, 0, 1),)),
+    "C82": ("holds with exceptions", ((3, 0, 1),)),
+    "C83": ("holds", ((40, 0, 10),)),
+    "C84": ("holds", ((5, 0, 0), (1, 0, 4))),
+    "C85": ("holds with exceptions", ((2, 2, 0),)),
+    "C35": ("holds", ((11, 0, 0),)),
+    "C86": ("holds", ((12, 0, 0),)),
+    "C36": ("holds", ((4, 0, 0),)),
+    "C37": ("holds with exceptions", ((3, 1, 0),)),
+    "C87": ("holds", ((28, 8, 0),)),
+    "C38": ("holds", ((6, 5, 1), (3, 3, 0))),
+    "C39": ("holds", ((10, 4, 4), (10, 5, 3))),
+    "C88": ("holds", ((11, 0, 3),)),
+    "C89": ("holds", ((6, 0, 0),)),
+    "C40": ("holds", ((4, 0, 0),)),
+    "C90": ("holds with exceptions", ((2, 0, 1),)),
+    "C41": ("holds with exceptions", ((11, 0, 2),)),
+    "C42": ("holds", ((3, 0, 0),)),
+    "C91": ("holds", ((10, 0, 0),)),
+    "C92": ("holds", ((4, 0, 0),)),
+    "C93": ("holds", ((2, 0, 0),)),
+}
+
+
+def test_every_claim_has_a_published_verdict():
+    assert set(PUBLISHED) == {c.id for c in cl.claims()}
+
+
+@pytest.mark.parametrize("cid", sorted(PUBLISHED))
+def test_published_verdict(cid):
+    v = cl.by_id(cid).evaluate(PUB)
+    assert (v.status, tuple(p.counts for p in v.parts)) == PUBLISHED[cid], v.brief()
+
+
+# --- predicates on synthetic frames ---------------------------------------------------------------
 
 
 def S(first, n=100, mn=10.0, mx=20.0, mem=50):
@@ -27,13 +197,13 @@ def S(first, n=100, mn=10.0, mx=20.0, mem=50):
 U = {"first_solve_run": None, "solve_count": 0}
 
 
-def synth(claim_fn, fill):
-    c = next(c for c in cl.CLAIMS if c.func is claim_fn)
+def synth(cid, fill):
+    """A frame of exactly the cells the claim reads; PPO and random-range cells 10 identical rows."""
+    c = cl.by_id(cid)
     rows = []
     for env, agent, replay in sorted(cl.claim_cells(c, PUB)):
         reps = 10 if (cl.is_ppo(agent) or cl.is_random_range(agent)) else 1
-        for k in range(reps):
-            rows.append(make_row(env, agent, replay, k, **fill(env, agent, replay)))
+        rows += [make_row(env, agent, replay, k, **fill(env, agent, replay)) for k in range(reps)]
     return to_frame(rows)
 
 
@@ -41,269 +211,82 @@ def gdir(a):
     return a.endswith("-gdir")
 
 
-def size(e):
-    return int(e.split("-")[-1].rstrip("r"))
-
-
 def rng(a):
     return int(a.rsplit("-", 1)[1])
 
 
-LEADERS = {
-    ("cartpole-50", GECG),
-    ("cartpole-175", GEG),
-    ("cartpole-100", GEG),
-    ("cartpole-100", GECG),
-    ("mountaincar", ECG),
-}
-UNW_BEST = {"td-test", GEC, GECG, EC, ECG}
-
 CASES = [
-    # (claim, fill that makes it hold, fill that makes it fail)
-    (
-        cl.abstract_gdir_faster,
-        lambda e, a, r: S(3) if gdir(a) else S(5),
-        lambda e, a, r: S(6) if (e, a) == ("cartpole-50", ECG) else (S(3) if gdir(a) else S(5)),
-    ),
-    (
-        cl.abstract_faster_than_ppo,
-        lambda e, a, r: S(10) if a in PPO else S(2),
-        lambda e, a, r: S(1) if a in PPO and e == "mountaincar" else (S(10) if a in PPO else S(2)),
-    ),
-    (
-        cl.ec_gdir_first_solve_1_or_2,
-        lambda e, a, r: S(10 if e == "hanoi-7" else 2),
-        lambda e, a, r: S(10 if e == "hanoi-7" else 3 if e == "nim-21" else 2),
-    ),
-    (
-        cl.ec_gdir_best_first_solve,
-        lambda e, a, r: S(1) if a == ECG else S(3),
-        lambda e, a, r: S(1) if (a == ECG and e != "hanoi-7") or (e, a) == ("hanoi-7", "td-test") else S(3),
-    ),
-    (
-        cl.gec_gdir_all_but_hanoi7,
-        lambda e, a, r: U if e == "hanoi-7" else S(1),
-        lambda e, a, r: S(1),
-    ),
-    (
-        cl.count_without_gdir_more_runs,
-        lambda e, a, r: S(1) if gdir(a) else S(2),
-        lambda e, a, r: S(1) if (e, a) == ("nim-11", EC) else (S(2) if gdir(a) else S(3)),
-    ),
-    (
-        cl.baselines_fail_complex,
-        lambda e, a, r: U,
-        lambda e, a, r: S(5) if a == GE else U,
-    ),
-    (
-        cl.ec_gdir_min_steps_walled_nim,
-        lambda e, a, r: S(1, mn=10) if a == ECG else S(1, mn=20),
-        lambda e, a, r: S(1, mn=5) if (e, a) == ("walled-maze-10", "random") else S(1, mn=10 if a == ECG else 20),
-    ),
-    (
-        cl.td_min_steps_unwalled,
-        lambda e, a, r: S(1, mn=18) if a == "td-test" else S(1, mn=20),
-        lambda e, a, r: S(1, mn=10) if (e, a) == ("unwalled-maze-20", ECG) else S(1, mn=18 if a == "td-test" else 20),
-    ),
-    (
-        cl.go_variants_higher_min_steps,
-        lambda e, a, r: S(1, mn=30) if a.startswith("go-") else S(1, mn=20),
-        lambda e, a, r: S(1, mn=20),
-    ),
-    (
-        cl.gec_mitigates_go,
-        lambda e, a, r: S(1) if a in (GEC, GECG) else U,
-        lambda e, a, r: S(1),
-    ),
-    (
-        cl.cp50_gec_gdir_best,
-        lambda e, a, r: S(3) if a == GECG else S(5),
-        lambda e, a, r: S(4) if a == GECG else S(5),
-    ),
-    (
-        cl.cp175_ge_gdir_best,
-        lambda e, a, r: S(20) if a == GEG else (S(50) if a in PPO else U),
-        lambda e, a, r: S(20) if a == GEG else (S(10) if a in PPO else U),
-    ),
-    (
-        cl.cp100_both_6,
-        lambda e, a, r: S(6) if a in (GEG, GECG) else S(10),
-        lambda e, a, r: S(6) if a == GEG else (S(7) if a == GECG else S(10)),
-    ),
-    (
-        cl.mc_ec_gdir_best,
-        lambda e, a, r: S(7) if a == ECG else (S(40) if a in PPO else U),
-        lambda e, a, r: S(3) if a == ECG else (S(40) if a in PPO else U),  # Table 37's 3, not 7
-    ),
-    (
-        cl.leaders_faster_than_ppo,
-        lambda e, a, r: S(50) if a in PPO else S(5),
-        lambda e, a, r: S(2) if a in PPO else S(5),
-    ),
-    (
-        cl.non_gdir_fail_cp175_mc,
-        lambda e, a, r: S(50) if a in PPO else U,
-        lambda e, a, r: U,
-    ),
-    (
-        cl.cp175r_go_beat_ppo,
-        lambda e, a, r: S(60) if a in PPO else S(20),
-        lambda e, a, r: S(60) if a in PPO else S(70 if a == GE else 20),
-    ),
-    (
-        cl.mcr_ge_gdir_beats_ppo,
-        lambda e, a, r: S(3) if a in PPO else S(2),
-        lambda e, a, r: S(3),
-    ),
-    (
-        cl.ppo_discretized_better,
-        lambda e, a, r: S(3) if a == "ppo-discrete" else S(6),
-        lambda e, a, r: S(10 if e == "cartpole-175" else 3) if a == "ppo-discrete" else S(6),
-    ),
-    (
-        cl.random_range_solve_rate,
-        lambda e, a, r: S(1, n=100 - rng(a)),
-        lambda e, a, r: S(1, n=100 if rng(a) == 10 else 100 - rng(a)),
-    ),
-    (
-        cl.random_range_first_solve,
-        lambda e, a, r: S(rng(a)),
-        lambda e, a, r: S(5),
-    ),
-    (
-        cl.random_range_memory,
-        lambda e, a, r: S(1, mem=1000 * rng(a)),
-        lambda e, a, r: S(1, mem=1000),
-    ),
-    (
-        cl.random_range_lower_min_steps,
-        lambda e, a, r: S(1, mn=1424) if a == ECG else S(5, mn=600),
-        lambda e, a, r: S(1, mn=1424) if a == ECG else S(5, mn=2000 if a.endswith("-5") else 600),
-    ),
-    (
-        cl.gdir_calibrated_faster,
-        lambda e, a, r: S(1) if a in (ECG, EC) else S(3),
-        lambda e, a, r: S(2) if a == ECG else S(1) if a == EC else S(3),
-    ),
-    (
-        cl.replay_no_effect_first_solve,
-        lambda e, a, r: S(1, mem=50),
-        lambda e, a, r: S(1, mem=60 if (e, a, r) == ("walled-maze-10", GEC, False) else 50),
-    ),
-    (
-        cl.no_replay_lower_rate_higher_max,
-        lambda e, a, r: S(1, n=100, mx=100) if r else S(1, n=50, mx=200),
-        lambda e, a, r: S(1, n=100, mx=100) if r else S(1, n=100 if a == GEC else 50, mx=200),
-    ),
-    (
-        cl.no_replay_shorter_solution,
-        lambda e, a, r: S(1, n=100, mn=50, mx=100) if r else S(1, n=50, mn=40, mx=200),
-        lambda e, a, r: S(1, n=100, mn=50, mx=100) if r else S(1, n=50, mn=60, mx=200),
-    ),
-    (
-        cl.no_replay_shortest_path,
-        lambda e, a, r: S(1, mn=2 * (size(e) - 1) + (0 if a == EC else 4)),
-        lambda e, a, r: S(1, mn=2 * (size(e) - 1) + (2 if e == "unwalled-maze-20" else 0)),
-    ),
-    (
-        cl.gdir_significantly_faster,
-        lambda e, a, r: S(3) if gdir(a) else S(5),
-        lambda e, a, r: S(3),
-    ),
-    (
-        cl.count_faster_than_td_q,
-        lambda e, a, r: S(1) if a in (GEC, EC) else U,
-        lambda e, a, r: S(1),
-    ),
-    (
-        cl.count_gdir_faster_than_ppo_everywhere,
-        lambda e, a, r: S(10) if a in PPO else S(2),
-        lambda e, a, r: S(2 if e == "mountaincar-repeat" else 10) if a in PPO else S(2),
-    ),
-    (
-        cl.unwalled_best_agents,
-        lambda e, a, r: S(1) if a in UNW_BEST else S(5),
-        lambda e, a, r: S(2) if (e, a) == ("unwalled-maze-20", GEC) else (S(1) if a in UNW_BEST else S(5)),
-    ),
-    (
-        cl.walled_best_agents,
-        lambda e, a, r: S(1) if a in (GEC, GECG, EC, ECG) else U,
-        lambda e, a, r: S(1) if a in (GECG, EC, ECG) else U,
-    ),
-    (
-        cl.hanoi7_only_ec,
-        lambda e, a, r: S(5) if a in (EC, ECG) else U,
-        lambda e, a, r: S(5) if a in (EC, ECG) else (S(50) if a == "random" else U),
-    ),
-    (
-        cl.nim1001_count_variants,
-        lambda e, a, r: S(2) if a in (GEC, GECG, EC, ECG) else U,
-        lambda e, a, r: S(2) if a in (GEC, GECG, EC, ECG) else (S(1) if a == GE else U),
-    ),
-    (
-        cl.cartpole_fewer_solvers,
-        lambda e, a, r: S(1) if cl.TABLE1_AGENTS.index(a) < {50: 11, 100: 6, 175: 2}[size(e)] else U,
-        lambda e, a, r: S(1),
-    ),
-    (
-        cl.cartpole_gdir_except_ec,
-        lambda e, a, r: (S(5) if gdir(a) else S(3)) if a.startswith("explore") else (S(3) if gdir(a) else S(5)),
-        lambda e, a, r: S(3),
-    ),
-    (
-        cl.cartpole_repeated_states_help,
-        lambda e, a, r: S(3, n=80) if e.endswith("r") else S(5, n=50),
-        lambda e, a, r: S(5, n=50) if e.endswith("r") else S(3, n=80),
-    ),
-    (
-        cl.ppo_cartpole_harder,
-        lambda e, a, r: S(size(e) // 10),
-        lambda e, a, r: S(5),
-    ),
-    (
-        cl.mc_only_ec_gdir,
-        lambda e, a, r: S(3) if a == ECG else U,
-        lambda e, a, r: S(3) if a in (ECG, EC) else U,
-    ),
-    (
-        cl.mcr_all_gdir_solve,
-        lambda e, a, r: {GEG: S(2), GECG: S(5), ECG: S(3)}.get(a, U),
-        lambda e, a, r: {GEG: S(2), ECG: S(3)}.get(a, U),
-    ),
-    (
-        cl.count_most_effective_discrete,
-        lambda e, a, r: U if e in CONTINUOUS else S(1),
-        lambda e, a, r: S(1),
-    ),
+    # (claim, fill, expected verdict)
+    ("C01", lambda e, a, r: S(3) if gdir(a) else S(5), HOLDS),
+    ("C01", lambda e, a, r: S(3), FAILS),  # every pair a tie: ties are never wins
+    ("C01", lambda e, a, r: S(6) if (e, a) == ("cartpole-50", ECG) else (S(3) if gdir(a) else S(5)), EXCEPTIONS),
+    ("C02", lambda e, a, r: S(2) if a in GDIR_AGENTS else S(10), HOLDS),
+    ("C02", lambda e, a, r: S(10) if a in GDIR_AGENTS else S(2), FAILS),
+    ("C04", lambda e, a, r: S(1) if a == ECG else S(3), HOLDS),
+    ("C04", lambda e, a, r: S(5) if a == ECG else S(3), FAILS),
+    ("C07", lambda e, a, r: U, HOLDS),
+    ("C07", lambda e, a, r: S(5), FAILS),
+    ("C08", lambda e, a, r: S(1, mn=10 if a == ECG else 20), HOLDS),
+    ("C08", lambda e, a, r: S(1, mn=10), FAILS),  # all tied: 'the best' is not shared
+    ("C10", lambda e, a, r: S(1, mn=30 if a.startswith("go-") else 20), HOLDS),
+    ("C10", lambda e, a, r: S(1, mn=20), FAILS),
+    ("C15", lambda e, a, r: S(7) if a == ECG else (S(40) if a in PPO else U), HOLDS),
+    ("C15", lambda e, a, r: S(3) if a == ECG else (S(40) if a in PPO else U), EXCEPTIONS),  # Table 37's 3
+    ("C17", lambda e, a, r: S(50) if a in PPO else U, HOLDS),
+    ("C17", lambda e, a, r: U, FAILS),
+    ("C21", lambda e, a, r: S(1, n=100 - rng(a)), HOLDS),
+    ("C21", lambda e, a, r: S(1, n=40 + rng(a)), FAILS),
+    ("C25", lambda e, a, r: S(1) if a == ECG else S(2), HOLDS),
+    ("C25", lambda e, a, r: S(1), FAILS),
+    ("C26", lambda e, a, r: S(1, mem=50), HOLDS),
+    ("C26", lambda e, a, r: S(1, mem=50 if r else 60), FAILS),
+    ("C27", lambda e, a, r: S(1, n=100, mx=100) if r else S(1, n=50, mx=200), HOLDS),
+    ("C27", lambda e, a, r: S(1, n=100, mx=100), FAILS),
+    ("C29", lambda e, a, r: S(1, mn=2 * (int(e.rsplit("-", 1)[1]) - 1)), HOLDS),
+    ("C29", lambda e, a, r: S(1, mn=2 * int(e.rsplit("-", 1)[1])), FAILS),
+    ("C31", lambda e, a, r: S(1) if a in (GEC, EC) else U, HOLDS),
+    ("C31", lambda e, a, r: S(1), FAILS),
+    ("C32", lambda e, a, r: S(10) if a in PPO else S(2), HOLDS),
+    ("C33", lambda e, a, r: S(1) if a in ("td-train",) + COUNT_AGENTS else S(5), HOLDS),
+    ("C35", lambda e, a, r: S(5) if a in (EC, ECG) else U, HOLDS),
+    ("C35", lambda e, a, r: S(5), FAILS),
+    ("C41", lambda e, a, r: S(3) if a == ECG else U, HOLDS),
+    ("C41", lambda e, a, r: S(3) if a == ECG or a in PPO else U, EXCEPTIONS),  # PPO solves it too
+    ("C43", lambda e, a, r: U if e in CONTINUOUS else S(1), HOLDS),
+    ("C43", lambda e, a, r: S(1), FAILS),
+    ("C46", lambda e, a, r: S(2, n=99), HOLDS),
+    ("C46", lambda e, a, r: S(2, n=50), FAILS),
+    ("C48", lambda e, a, r: S(1) if a != "random" else S(50), HOLDS),
+    ("C48", lambda e, a, r: S(60) if a != "random" else S(50), FAILS),
+    ("C53", lambda e, a, r: U if e.startswith("walled") else S(1), HOLDS),
+    ("C53", lambda e, a, r: S(1), FAILS),
+    ("C55", lambda e, a, r: U if e.startswith("nim") else S(1), HOLDS),
+    ("C55", lambda e, a, r: S(1), FAILS),
+    ("C62", lambda e, a, r: S(2) if e.endswith("r") else S(3), HOLDS),
+    ("C62", lambda e, a, r: S(3), FAILS),
+    ("C73", lambda e, a, r: S(1, mn=1.0), HOLDS),
+    ("C73", lambda e, a, r: S(1, mn=10000.0), FAILS),
+    ("C74", lambda e, a, r: S(4), HOLDS),
+    ("C74", lambda e, a, r: S(4 if a == "td-train" else 5), FAILS),
+    ("C83", lambda e, a, r: S(1, mn=500.0) if a.startswith("explore-count-random") else S(1, mn=1424.0), HOLDS),
+    ("C83", lambda e, a, r: S(1, mn=2000.0) if a.startswith("explore-count-random") else S(1, mn=1424.0), FAILS),
+    ("C87", lambda e, a, r: S({"50": 3, "100": 6, "175": 9}[e.split("-")[1].rstrip("r")]), HOLDS),
+    ("C87", lambda e, a, r: S(3), FAILS),
+    ("C91", lambda e, a, r: S(1) if a == GEG else S(5), HOLDS),
+    ("C91", lambda e, a, r: S(5) if a == GEG else S(1), FAILS),
 ]
 
 
-def test_every_claim_has_cases_and_complete_fields():
-    assert len(cl.CLAIMS) >= 20
-    assert {c.func for c in cl.CLAIMS} == {fn for fn, _, _ in CASES}
-    for c in cl.CLAIMS:
-        assert c.quote and c.where and c.strict and c.ambiguity, c.name
+@pytest.mark.parametrize(("cid", "fill", "expected"), CASES, ids=[f"{c}-{x}" for c, _, x in CASES])
+def test_claim_on_synthetic_frames(cid, fill, expected):
+    v = cl.by_id(cid).evaluate(synth(cid, fill))
+    assert v.status == expected, v.brief()
 
 
-def test_quotes_are_verbatim():
-    """Every quote occurs verbatim (up to line breaks) in the paper; under CI=true a missing
-    paper fails this test instead of skipping it."""
-    paper = require_file(PAPER, "the paper's text")
-    text = " ".join(paper.read_text().split())
-    for c in cl.CLAIMS:
-        assert c.quote in text, f"{c.id}: {c.quote[:60]}"
-
-
-@pytest.mark.parametrize(("fn", "true_fill", "false_fill"), CASES, ids=[fn.__name__ for fn, _, _ in CASES])
-def test_claim_true_and_false(fn, true_fill, false_fill):
-    assert fn(synth(fn, true_fill)).status == "holds", fn(synth(fn, true_fill)).text()
-    assert fn(synth(fn, false_fill)).status == "fails", fn(synth(fn, false_fill)).text()
-
-
-def test_missing_cell_is_na():
-    f = synth(cl.hanoi7_only_ec, lambda e, a, r: U)
-    v = cl.hanoi7_only_ec(f[f["agent"] != "random"])
-    assert v.status == "n/a" and "random" in v.numbers["missing"]
+def test_missing_cell_is_not_checkable():
+    f = synth("C35", lambda e, a, r: U)
+    v = cl.by_id("C35").evaluate(f[f["agent"] != "random"])
+    assert v.status == cl.NA and "random" in v.missing
 
 
 def test_published_frame_maps_the_appendix_tables():
@@ -312,8 +295,68 @@ def test_published_frame_maps_the_appendix_tables():
     assert v.solve_count("walled-maze-100", EC, False) == 32  # Table 19 (Table 5: Explore-Count*)
     assert v.first("mountaincar", ECG) == 3  # Table 37 (Table 3 prints 7: a ledgered contradiction)
     assert v.first("cartpole-100", "ppo-discrete") == pytest.approx(39.7)  # Table 36 average
+    assert v.first("cartpole-100r", "ppo-discrete") == pytest.approx(39.7)  # Table 3's R column: the plain sets
     assert v.first("walled-maze-100", "explore-count-random-50") == pytest.approx(96.2)  # Table 24 Avg
     assert v.stat("walled-maze-100", "explore-count-random-5", "steps_min") == pytest.approx(557.2)  # Table 21
+
+
+# --- views ------------------------------------------------------------------------------------------
+
+
+def test_seed_view_uses_trial_k_and_seed_invariant_cells():
+    rows = [
+        make_row("hanoi-7", EC, True, 0, first_solve_run=17),
+        make_row("hanoi-7", EC, True, 1, first_solve_run=30),
+        make_row("hanoi-7", ECG, True, 0, first_solve_run=10, seed_invariant=True),
+        make_row("hanoi-7", GEC, True, 0, first_solve_run=None),  # draws, no trial 1: missing
+    ]
+    recs, varied = cl.seed_view(to_frame(rows), 1)
+    v = cl.View(recs)
+    assert v.first("hanoi-7", EC) == 30 and v.first("hanoi-7", ECG) == 10
+    assert varied == {("hanoi-7", EC, True)}
+    with pytest.raises(cl.Missing):
+        v.get("hanoi-7", GEC)
+
+
+def test_instance_view_takes_the_jth_instance_and_holds_ppo():
+    rows = [
+        make_row("unwalled-maze-10", ECG, True, 0, 1, first_solve_run=1),
+        make_row("unwalled-maze-10", ECG, True, 0, 3, first_solve_run=4),  # instance 2 skipped: draw 1 is 3
+        make_row("walled-maze-10", ECG, True, 0, 1, first_solve_run=1),
+        make_row("cartpole-50", GECG, True, 0, 1, first_solve_run=3),
+        make_row("cartpole-50", GECG, True, 0, 2, first_solve_run=14),
+    ] + [make_row("cartpole-50", "ppo-discrete", False, k, 1, first_solve_run=6) for k in range(10)]
+    f = to_frame(rows)
+    assert cl.instances(f) == [1]
+    recs, varied, held = cl.instance_view(f, 1)
+    v = cl.View(recs, "draw 1", frozenset(varied), frozenset(held))
+    assert v.first("unwalled-maze-10", ECG) == 4 and v.first("walled-maze-10", ECG) == 1
+    assert v.first("cartpole-50", GECG) == 14 and v.first("cartpole-50", "ppo-discrete") == 6
+    assert varied == {("unwalled-maze-10", ECG, True), ("cartpole-50", GECG, True)}
+    assert held == {("cartpole-50", "ppo-discrete", False)}
+
+
+def test_table3_claims_get_an_instance_verdict_with_ppo_held():
+    """The instance view evaluates the sides that have instances (issue 17 item 4)."""
+    frame = cl.load("results")
+    a = cl.audit(frame, frame, PUB, reps=10, claims=[cl.by_id("C16")])[0]
+    assert a.instances.varied >= 20 and a.instances.held
+    assert sum(a.instances.counts.values()) == a.instances.varied
+
+
+def test_across_counts_only_views_that_change_a_cell_read():
+    fill = lambda e, a, r: S(5) if a in (EC, ECG) else U  # noqa: E731
+    base = synth("C35", fill)
+    extra = to_frame([make_row("hanoi-7", "random", False, 1, first_solve_run=40)])
+    frame = __import__("pandas").concat([base, extra], ignore_index=True)
+    frame.loc[frame["trial"] == 0, "seed_invariant"] = True
+    seeds, _ = cl.audit_module.build_views(cl.views.records(frame))
+    out = cl.across(cl.by_id("C35"), seeds, HOLDS)
+    assert out.counts[EXCEPTIONS] == 1 and out.views[EXCEPTIONS] == ["trial 1"] and out.varied == 1
+    assert out.keeping() == 0 and out.fragile()
+
+
+# --- statistics ----------------------------------------------------------------------------------------
 
 
 def test_poi_matches_rliable_and_a_hand_value():
@@ -328,68 +371,36 @@ def test_poi_matches_rliable_and_a_hand_value():
     assert lo <= p <= hi and p == pytest.approx(cl.poi(x, y))
 
 
-def test_seed_view_uses_trial_k_and_seed_invariant_cells():
-    rows = [
-        make_row("hanoi-7", EC, True, 0, first_solve_run=17),
-        make_row("hanoi-7", EC, True, 1, first_solve_run=30),
-        make_row("hanoi-7", ECG, True, 0, first_solve_run=10, seed_invariant=True),
-        make_row("hanoi-7", GEC, True, 0, first_solve_run=None),  # draws, no trial 1: missing
-    ]
-    view, varied = cl.seed_view(to_frame(rows), 1)
-    v = cl.View(view)
-    assert v.first("hanoi-7", EC) == 30 and v.first("hanoi-7", ECG) == 10
-    assert varied == {("hanoi-7", EC, True)}
-    with pytest.raises(cl.Missing):
-        v.get("hanoi-7", GEC)
+# --- rendering ------------------------------------------------------------------------------------------
 
 
-def test_instance_view_varies_only_instanced_environments():
-    rows = [
-        make_row("unwalled-maze-10", ECG, True, 0, 1, first_solve_run=1),
-        make_row("unwalled-maze-10", ECG, True, 0, 2, first_solve_run=4),
-        make_row("walled-maze-10", ECG, True, 0, 1, first_solve_run=1),
-    ]
-    view, varied = cl.instance_view(to_frame(rows), 2)
-    v = cl.View(view)
-    assert v.first("unwalled-maze-10", ECG) == 4 and v.first("walled-maze-10", ECG) == 1
-    assert varied == {("unwalled-maze-10", ECG, True)}
-
-
-def test_across_counts_only_views_that_change_a_cell_read():
-    fill = lambda e, a, r: S(5) if a in (EC, ECG) else U  # noqa: E731
-    base = synth(cl.hanoi7_only_ec, fill)
-    extra = to_frame([make_row("hanoi-7", "random", False, 1, first_solve_run=40)])
-    frame = __import__("pandas").concat([base, extra], ignore_index=True)
-    frame.loc[frame["trial"] == 0, "seed_invariant"] = True
-    views = []
-    for k in cl.seed_trials(frame):
-        rows, varied = cl.seed_view(frame, k)
-        views.append((f"trial {k}", cl.View(rows, f"trial {k}", frozenset(varied))))
-    c = next(c for c in cl.CLAIMS if c.func is cl.hanoi7_only_ec)
-    out = cl._across(c, views)
-    assert out["counts"] == {"holds": 0, "fails": 1, "n/a": 0} and out["failing"] == ["trial 1"]
-
-
-def test_render_lists_every_claim():
-    text = cl.render(cl.audit(PUB, PUB.iloc[0:0], PUB, reps=10))
-    for c in cl.CLAIMS:
-        assert f"## {c.id}" in text and c.quote in text
-    assert "| published | " in text
+def test_render_states_the_rule_counts_and_findings_and_lists_every_claim():
+    text = cl.render(cl.audit(PUB, PUB, PUB, reps=10))
+    head = text.split("## Overview", 1)[0]
+    assert "sentences of the abstract" in head and "checkable, all" in head
+    assert head.index("## Findings") < head.index("## How a claim is graded")
+    for c in cl.claims():
+        assert f"## {c.id}\n" in text and c.quote in text
+    assert "## Sentences not audited as claims" in text
 
 
 def test_render_is_deterministic():
-    some = [c for c in cl.CLAIMS if c.name in ("ppo_discretized_better", "random_range_solve_rate")]
-    t1 = cl.render(cl.audit(PUB, PUB.iloc[0:0], PUB, reps=100, claims=some))
-    t2 = cl.render(cl.audit(PUB, PUB.iloc[0:0], PUB, reps=100, claims=some))
-    assert t1 == t2 and "PoI" in t1
+    some = [cl.by_id(i) for i in ("C20", "C21")]
+    t1 = cl.render(cl.audit(PUB, PUB, PUB, reps=100, claims=some))
+    t2 = cl.render(cl.audit(PUB, PUB, PUB, reps=100, claims=some))
+    assert t1 == t2
 
 
-def test_clean_cells_are_go_explore_variants_only():
+def test_clean_cells_are_the_go_explore_variants_committed():
     ids = cl.clean_cell_ids()
     assert ids == sorted(ids) and len(ids) == len(set(ids))
     assert all(i.split("/")[1] not in cl.TABULAR_AGENTS + cl.PPO_AGENTS for i in ids)
     assert "walled-maze-100/explore-count-random-50/replay/trial-9" in ids
-    assert "hanoi-7/explore-count/replay/trial-0" in ids
+    committed = sorted(
+        p.relative_to(REPO / "results-clean-r100").with_suffix("").as_posix()
+        for p in (REPO / "results-clean-r100").glob("**/*.json")
+    )
+    assert ids == committed  # `snakemake claims` from a fresh clone plans no clean cell
 
 
 # --- missing data, duplicates, the atomic write (issue 16 item 5) ------------------------------

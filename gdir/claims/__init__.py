@@ -44,6 +44,8 @@ from gdir.claims import (  # isort: skip
     appendix_discrete,
     appendix_continuous,
 )
+from gdir.claims import audit as audit_module
+from gdir.claims import views
 from gdir.claims.audit import Audit, across, audit, claim_cells, clean_cell_ids, needed_cells
 from gdir.claims.engine import (
     AGAINST,
@@ -70,6 +72,7 @@ from gdir.claims.engine import (
     claims,
     grade,
 )
+from gdir.claims.names import PPO_AGENTS, TABULAR_AGENTS, is_ppo, is_random_range
 from gdir.claims.render import main, render
 from gdir.claims.stats import REPS, SEED, poi, probability_of_improvement_ci
 from gdir.claims.views import (

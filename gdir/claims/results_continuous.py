@@ -59,18 +59,14 @@ def repeated_states_motivation(v: View):
 
 
 def _best_at(v: View, env: str, agent: str, run: float | None, lenient: bool = False):
+    """``agent`` first solves ``env`` before every other agent of Table 3, in run ``run``: one
+    statement, so the stated run is one more item of it."""
     items = [tie_as_for(i) if lenient else i for i in (faster(v, env, agent, o) for o in TABLE3_AGENTS if o != agent)]
-    parts = [Part(f"{lab(agent)} first solves before every other agent of Table 3", ALL, tuple(items))]
     if run is not None:
         x = v.first(env, agent)
-        parts.append(
-            Part(
-                f"first solve run {run:g}",
-                ALL,
-                (check(f"{env}: {lab(agent)}", x == run, f"first solve {fs(x)}, the sentence: {run:g}"),),
-            )
-        )
-    return parts
+        items.append(check(f"{env}: {lab(agent)}", x == run, f"first solve {fs(x)}, the sentence: {run:g}"))
+    what = f"{lab(agent)} first solves before every other agent of Table 3" + (f", in run {run:g}" if run else "")
+    return Part(what, ALL, tuple(items))
 
 
 @claim(
@@ -80,8 +76,8 @@ def _best_at(v: View, env: str, agent: str, run: float | None, lenient: bool = F
     tables=(3,),
     quote="Overall, Go-Explore-Count GDIR performs the best for Cart Pole 50 with a first solve run of 3,",
     reading=(
-        "on Cart Pole 50, (a) Go-Explore-Count GDIR first solves in fewer runs than every other agent of Table 3 "
-        "(PPO: its 10-set mean), strictly; (b) its first solve run is 3."
+        "on Cart Pole 50, Go-Explore-Count GDIR first solves in fewer runs than every other agent of Table 3 (PPO: "
+        "its 10-set mean), strictly, and in run 3 (the stated run is one more item of the statement)."
     ),
     notes="A named environment: 'Overall' ranges over nothing, the statement is definite.",
     lenient=("a shared best counts as the best", lambda v: _best_at(v, "cartpole-50", GECG, 3, True)),
@@ -97,7 +93,7 @@ def cp50_gec_gdir_best(v: View):
     paragraph=FIRST,
     tables=(3,),
     quote="while Go-Explore GDIR performs the best for Cart Pole 175 with a first solve run of 20.",
-    reading="on Cart Pole 175, (a) Go-Explore GDIR first solves in fewer runs than every other agent of Table 3; (b) in run 20.",
+    reading="on Cart Pole 175, Go-Explore GDIR first solves in fewer runs than every other agent of Table 3, and in run 20.",
     compare=lambda: _vs_ppo("cartpole-175", GEG),
 )
 def cp175_ge_gdir_best(v: View):
@@ -111,19 +107,19 @@ def cp175_ge_gdir_best(v: View):
     tables=(3,),
     quote="They both perform equally well for Cart Pole 100 with a first solve run of 6.",
     reading=(
-        "on Cart Pole 100, (a) Go-Explore GDIR and Go-Explore-Count GDIR both first solve in run 6; (b) each first "
-        "solves in fewer runs than every agent of Table 3 but the other."
+        "on Cart Pole 100, Go-Explore GDIR and Go-Explore-Count GDIR both first solve in run 6, and each in fewer "
+        "runs than every agent of Table 3 but the other."
     ),
     notes="'perform equally well' is read as 'equal, and the best', as the paragraph ranks the agents.",
 )
 def cp100_both_6(v: View):
     a, b = v.first("cartpole-100", GEG), v.first("cartpole-100", GECG)
-    equal = [
+    items = [
         check("cartpole-100: Go-Explore GDIR", a == 6, f"first solve {fs(a)}, the sentence: 6"),
         check("cartpole-100: Go-Explore-Count GDIR", b == 6, f"first solve {fs(b)}, the sentence: 6"),
     ]
-    best = [faster(v, "cartpole-100", x, o) for x in (GEG, GECG) for o in TABLE3_AGENTS if o not in (GEG, GECG)]
-    return [Part("both in run 6", ALL, tuple(equal)), Part("both first solve before the others", ALL, tuple(best))]
+    items += [faster(v, "cartpole-100", x, o) for x in (GEG, GECG) for o in TABLE3_AGENTS if o not in (GEG, GECG)]
+    return Part("both in run 6, before every other agent", ALL, tuple(items))
 
 
 @claim(
@@ -132,7 +128,7 @@ def cp100_both_6(v: View):
     paragraph=FIRST,
     tables=(3, 37),
     quote="Explore-Count GDIR performs the best for Mountain Car with a first solve run of 7.",
-    reading="on Mountain Car, (a) Explore-Count GDIR first solves in fewer runs than every other agent of Table 3; (b) in run 7.",
+    reading="on Mountain Car, Explore-Count GDIR first solves in fewer runs than every other agent of Table 3, and in run 7.",
     notes=(
         "The paper contradicts itself: Table 3 and this sentence print 7, the full Table 37 prints first solve run 3 "
         "(7 is its solve count, 7/100); the published view reads Table 37."

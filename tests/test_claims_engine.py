@@ -1,0 +1,175 @@
+"""The claims engine: the grading rule on small synthetic frames, one test per quantifier rule
+(a tie, one exception in fifty, a majority, a minority), stable ids, lenient readings that never
+become the headline, and the views keyed by trial and instance."""
+
+from __future__ import annotations
+
+import pytest
+
+from gdir import claims as cl
+from gdir.claims.common import faster
+from gdir.claims.engine import ALL, EXCEPTIONS, FAILS, HOLDS, MOST, NA, SOME, TREND, Part, Registry, claim, grade
+
+X, Y = "explore-count-gdir", "explore-count"
+
+
+def envs(n: int) -> list[str]:
+    return [f"unwalled-maze-{10 + i}" for i in range(n)]
+
+
+def frame(outcomes: list[str]):
+    """One environment per outcome: X first solves before Y ('for'), in the same run ('tie') or after ('against')."""
+    runs = {"for": (1, 5), "tie": (3, 3), "against": (5, 1)}
+    rows = []
+    for e, o in zip(envs(len(outcomes)), outcomes):
+        x, y = runs[o]
+        rows += [cl.make_row(e, X, True, first_solve_run=x), cl.make_row(e, Y, True, first_solve_run=y)]
+    return cl.to_frame(rows)
+
+
+def synthetic_claim(
+    quantifier: str, registry: Registry | None = None, cid: str = "C900", section: str = "6 Discussion"
+):
+    reg = Registry() if registry is None else registry
+
+    @claim(
+        cid,
+        section=section,
+        quote="synthetic",
+        reading=f"X first solves before Y ({quantifier})",
+        registry=reg,
+    )
+    def synthetic(v):
+        return Part("X faster than Y", quantifier, tuple(faster(v, e, X, Y) for e in v.envs()))
+
+    return reg.get(cid)
+
+
+@pytest.mark.parametrize(
+    ("outcomes", "expected"),
+    [
+        pytest.param(["tie"], {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: FAILS}, id="a tie is never a win"),
+        pytest.param(
+            ["for"] * 49 + ["against"],
+            {ALL: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS},
+            id="one exception in fifty",
+        ),
+        pytest.param(
+            ["for"] * 30 + ["against"] * 20, {ALL: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS}, id="a majority"
+        ),
+        pytest.param(
+            ["for"] * 20 + ["against"] * 30, {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS}, id="a minority"
+        ),
+        pytest.param(
+            ["for"] * 3 + ["against"] + ["tie"] * 7,
+            {ALL: EXCEPTIONS, MOST: EXCEPTIONS, TREND: HOLDS, SOME: HOLDS},
+            id="ties: set aside for a trend, not for most",
+        ),
+        pytest.param(
+            ["for"] * 5 + ["against"] * 5, {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS}, id="a balance fails"
+        ),
+        pytest.param(["for"] * 10, {ALL: HOLDS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS}, id="every item"),
+    ],
+)
+@pytest.mark.parametrize("quantifier", [ALL, MOST, TREND, SOME])
+def test_quantifier_rule_on_synthetic_frames(outcomes, expected, quantifier):
+    c = synthetic_claim(quantifier)
+    v = c.evaluate(frame(outcomes))
+    assert v.status == expected[quantifier], v.brief()
+    part = v.parts[0]
+    assert part.counts == (outcomes.count("for"), outcomes.count("tie"), outcomes.count("against"))
+    if v.status == EXCEPTIONS:  # the exceptions are named, against first, then ties
+        names = [i.label for i in part.exceptions()]
+        assert len(names) == outcomes.count("against") + outcomes.count("tie")
+        assert all(i.outcome == "against" for i in part.exceptions()[: outcomes.count("against")])
+
+
+def test_one_exception_in_fifty_is_named():
+    c = synthetic_claim(ALL)
+    v = c.evaluate(frame(["for"] * 49 + ["against"]))
+    assert v.status == EXCEPTIONS
+    assert [i.label for i in v.parts[0].exceptions()] == ["unwalled-maze-59: Explore-Count GDIR vs Explore-Count"]
+    assert "unwalled-maze-59" in v.brief()
+
+
+def test_grade_table():
+    assert grade(ALL, 0, 0, 0) == FAILS  # nothing for: an empty universal does not hold
+    assert grade(MOST, 6, 0, 5) == HOLDS and grade(MOST, 5, 1, 5) == FAILS and grade(MOST, 5, 2, 4) == EXCEPTIONS
+    assert grade(TREND, 1, 9, 0) == HOLDS and grade(TREND, 1, 0, 1) == FAILS
+    assert grade(SOME, 1, 0, 40) == HOLDS and grade(SOME, 0, 40, 0) == FAILS
+    with pytest.raises(ValueError):
+        grade("usually", 1, 0, 0)
+
+
+def test_worst_part_decides():
+    parts = [Part("a", ALL, (cl.engine.check("x", True),)), Part("b", ALL, (cl.engine.check("y", False),))]
+    assert cl.Verdict.of(parts).status == FAILS
+    parts[1] = Part("b", ALL, (cl.engine.check("y", True), cl.engine.check("z", True), cl.engine.check("w", False)))
+    assert cl.Verdict.of(parts).status == EXCEPTIONS
+
+
+def test_missing_cell_is_not_checkable_and_named():
+    c = synthetic_claim(ALL)
+    f = frame(["for", "for"])
+    v = c.evaluate(f[~((f["agent"] == Y) & (f["env_base"] == "unwalled-maze-11"))])
+    assert v.status == NA and "unwalled-maze-11/explore-count/replay" in v.missing
+
+
+def test_lenient_reading_is_never_the_headline():
+    reg = Registry()
+
+    def lenient(v):
+        return Part(
+            "X no slower than Y", ALL, tuple(cl.engine.check(e, v.first(e, X) <= v.first(e, Y)) for e in v.envs())
+        )
+
+    @claim("C901", section="6 Discussion", quote="q", reading="X faster", lenient=("no slower", lenient), registry=reg)
+    def strict(v):
+        return Part("X faster than Y", ALL, tuple(faster(v, e, X, Y) for e in v.envs()))
+
+    c = reg.get("C901")
+    f = frame(["tie", "tie"])
+    assert c.evaluate(f).status == FAILS
+    assert c.evaluate_lenient(f).status == HOLDS
+    audits = cl.audit(f, f, f, reps=10, claims=[c])
+    assert audits[0].published.status == FAILS and audits[0].lenient["published"].status == HOLDS
+    assert "**Lenient reading** (no slower): published holds" in cl.render(audits)
+
+
+def test_declaring_an_id_twice_or_a_bad_id_fails():
+    reg = Registry()
+    synthetic_claim(ALL, reg, "C902")
+    with pytest.raises(cl.engine.ClaimError, match="declared twice"):
+        synthetic_claim(ALL, reg, "C902")
+    with pytest.raises(cl.engine.ClaimError, match="claim id"):
+        synthetic_claim(ALL, reg, "7")
+    with pytest.raises(cl.engine.ClaimError, match="section"):
+        synthetic_claim(ALL, reg, "C903", section="2 Related work")
+
+
+def test_ids_are_declared_unique_and_stable_under_insertion():
+    """Inserting a claim changes no other claim's id, anchor or section of claims.md."""
+    pub = cl.published_frame()
+    some = [cl.by_id(i) for i in ("C03", "C04", "C05", "C07")]
+    before = cl.render(cl.audit(pub, pub, pub, reps=10, claims=some))
+    reg = Registry()
+    for c in some:
+        reg.add(c)
+    new = synthetic_claim(ALL, reg, "C950", section="5.1 Discrete state environments")
+    after = cl.render(cl.audit(pub, pub, pub, reps=10, claims=reg.ordered()))
+    assert new in reg.ordered() and "## C950" in after
+
+    def section(text, cid):
+        return text.split(f"## {cid}\n", 1)[1].split("\n## ", 1)[0]
+
+    for c in some:
+        assert f"[{c.id}](#{c.id.lower()})" in after and section(before, c.id) == section(after, c.id)
+    ids = [c.id for c in cl.claims()]
+    assert len(ids) == len(set(ids)) and all(cl.engine._ID.fullmatch(i) for i in ids)
+
+
+def test_claims_are_in_the_papers_order():
+    from gdir.claims.paper import SECTIONS
+
+    order = [SECTIONS.index(c.section) for c in cl.claims()]
+    assert order == sorted(order)
