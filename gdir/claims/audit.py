@@ -38,6 +38,11 @@ class Across:
     """Some cell it reads was held at its paper instance (PPO in an instance view)."""
     reference: str = HOLDS
     """The verdict on our paper-fidelity results (trial 0, instance 1)."""
+    flips: dict = field(default_factory=dict)
+    """``{item label: views}``: items for on our paper-fidelity results and not in that many views."""
+
+    def top_flips(self, n: int = 3) -> list[tuple[str, int]]:
+        return sorted(self.flips.items(), key=lambda kv: (-kv[1], kv[0]))[:n]
 
     @property
     def varied(self) -> int:
@@ -72,10 +77,14 @@ class Audit:
         return getattr(self, evaluation)
 
 
-def across(claim_: Claim, views: list[View], reference: str = HOLDS) -> Across:
-    """The claim's verdict in each view in which a cell it reads differs from the paper view."""
+def across(claim_: Claim, views: list[View], reference: Verdict | str = HOLDS) -> Across:
+    """The claim's verdict in each view in which a cell it reads differs from the paper view;
+    ``reference``: its verdict on the paper view."""
+    ref = reference if isinstance(reference, Verdict) else Verdict(reference)
+    for_in_paper = {i.label for p in ref.parts for i in p.items if i.outcome == "for"}
     counts = {HOLDS: 0, EXCEPTIONS: 0, FAILS: 0, NA: 0}
     labels: dict[str, list[str]] = {k: [] for k in counts}
+    flips: dict[str, int] = {}
     first_failure, held = None, False
     for v in views:
         v.accessed = set()
@@ -85,9 +94,13 @@ def across(claim_: Claim, views: list[View], reference: str = HOLDS) -> Across:
         held = held or bool(v.accessed & v.held)
         counts[verdict.status] += 1
         labels[verdict.status].append(v.label)
-        if worse(verdict.status, reference) and verdict.status != NA and first_failure is None:
+        if worse(verdict.status, ref.status) and verdict.status != NA and first_failure is None:
             first_failure = verdict
-    return Across(counts, labels, first_failure, held, reference)
+        for p in verdict.parts:
+            for i in p.items:
+                if i.label in for_in_paper and i.outcome != "for":
+                    flips[i.label] = flips.get(i.label, 0) + 1
+    return Across(counts, labels, first_failure, held, ref.status, flips)
 
 
 def build_views(paper: list[dict]) -> tuple[list[View], list[View]]:
@@ -145,8 +158,8 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
                 verdicts["paper"],
                 verdicts["clean"],
                 lenient,
-                across(c, seed_views, verdicts["paper"].status),
-                across(c, inst_views, verdicts["paper"].status),
+                across(c, seed_views, verdicts["paper"]),
+                across(c, inst_views, verdicts["paper"]),
                 stats,
             )
         )

@@ -164,16 +164,24 @@ def findings(audits: list[Audit]) -> list[str]:
         for a in group:
             x = getattr(a, key)
             line = f"- {_anchor(a.claim.id)} ({a.claim.section}, {a.paper.status}): keeps it in {x.keeping()}/{x.varied} {what}"
-            if x.first_failure is not None:
-                line += f"; e.g. {x.first_failure.status}: {_esc(x.first_failure.brief(2))}"
+            flips = x.top_flips()
+            if flips:
+                line += "; turned most often: " + "; ".join(f"{_esc(k)} (in {n} of {x.varied})" for k, n in flips)
             if x.held:
                 line += " (PPO held at its paper instance)"
             lines.append(line)
         if not group:
             lines.append("- none")
+        else:
+            envs: dict[str, int] = {}
+            for a in group:
+                for e in {k.split(":", 1)[0] for k, _ in getattr(a, key).top_flips() if ":" in k}:
+                    envs[e] = envs.get(e, 0) + 1
+            top = sorted(envs.items(), key=lambda kv: (-kv[1], kv[0]))
+            lines += ["", "Where they turn: " + ", ".join(f"{e} ({n} claim{'s' * (n > 1)})" for e, n in top) + "."]
     lines += [
         "",
-        f"**Our regenerated results grade differently from the printed ones** ({len(ours)}; PPO sets are not repeatable across machines, see deviations.md):",
+        f"**Our regenerated results grade differently from the printed ones** ({len(ours)}; our PPO sets are other draws than the paper's, whose policy initialisation was unseeded: deviations.md):",
         "",
     ]
     lines += [
