@@ -453,3 +453,12 @@ def test_claims_md_is_written_atomically(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="planted"):
         write_text_atomic(out, "new\n")
     assert out.read_text() == "previous\n" and [p.name for p in tmp_path.iterdir()] == ["claims.md"]
+
+
+def test_claims_md_is_a_report_page_with_its_anchors():
+    from gdir.figures.report import markdown_table_html
+
+    page = markdown_table_html((REPO / "paper_tables" / "claims.md").read_text(), "Claims")
+    for c in cl.claims():
+        assert f'<h2 id="{c.id.lower()}">' in page and f'href="#{c.id.lower()}"' in page
+    assert "<blockquote>" in page

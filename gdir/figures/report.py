@@ -2,7 +2,9 @@
 
 The report shows HTML inline (Markdown only as a download), so each ``paper_tables/table_NN.md``
 gets a twin ``paper_figures/tables/table_NN.html``: the same text, pipe tables as ``<table>``,
-``**bold**`` as ``<b>``, fenced blocks as ``<pre>``.
+``**bold**`` as ``<b>``, fenced blocks as ``<pre>``; the claims audit and the robustness report
+(``paper_figures/pages/{claims,robustness}.html``) also use headings (``## C07`` becomes an
+anchor ``#c07``), links to them and block quotes.
 """
 
 from __future__ import annotations
@@ -25,7 +27,8 @@ _STYLE = (
 
 
 def _inline(text: str) -> str:
-    return re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", html.escape(text.strip()))
+    out = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", html.escape(text.strip()))
+    return re.sub(r"\[([^\]]+)\]\((#[\w-]+)\)", r'<a href="\2">\1</a>', out)
 
 
 def _cells(line: str) -> list[str]:
@@ -72,7 +75,14 @@ def markdown_table_html(md: str, title: str) -> str:
                 )
             out.append("</tbody></table>")
             continue
-        if line.strip():
+        heading = re.match(r"(#{1,4}) (.+)", line)
+        if heading:
+            n, text = len(heading.group(1)), heading.group(2).strip()
+            anchor = re.sub(r"[^\w-]", "", text.lower().replace(" ", "-"))
+            out.append(f'<h{n} id="{anchor}">{_inline(text)}</h{n}>')
+        elif line.startswith("> "):
+            out.append(f"<blockquote>{_inline(line[2:])}</blockquote>")
+        elif line.strip():
             out.append(f"<p>{_inline(line)}</p>")
         i += 1
     out.append("</body></html>")

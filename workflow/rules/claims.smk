@@ -41,7 +41,7 @@ if DEFAULT:
             paper=claims_paper_files,
             clean=claims_clean_files,
             published=sorted(Path("paper_tables/published").glob("table_*.csv")),
-            code=sorted(str(p) for p in Path("gdir/claims").glob("*.py")),
+            code=sorted(str(p) for p in Path("gdir/claims").glob("*.py")) + ["gdir/claims/sentences.tsv"],
         params:
             clean=CLEAN_RESULTS,
         conda:

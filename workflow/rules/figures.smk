@@ -3,10 +3,12 @@
 # beyond-the-paper cells they need are cached targets of their own.  Helpers: figures_common.smk.
 
 rule figures:
-    # Every figure and the report's table pages (from the committed results: under a minute).
+    # Every figure and the report's table pages (from the committed results: under a minute),
+    # and the claims audit and the robustness report as pages of the report.
     input:
         figure_files(),
         table_html_files(),
+        [f"{FIGURES}/pages/{page}.html" for page in ("claims", "robustness")],
 
 
 rule size_cells:
@@ -166,5 +168,22 @@ rule table_html:
         "../envs/gdir.yaml"
     log:
         "logs/figures/table_{nn}.log",
+    shell:
+        "python -m gdir.figures table-html {input.md} --out {output} > {log} 2>&1"
+
+
+rule page_html:
+    # The claims audit and the robustness report (paper_tables/{claims,robustness}.md) as pages of the report.
+    output:
+        report(f"{FIGURES}/pages/{{page}}.html", caption="../report/page.rst", category="audit"),
+    input:
+        md="paper_tables/{page}.md",
+        code="gdir/figures/report.py",
+    wildcard_constraints:
+        page="claims|robustness",
+    conda:
+        "../envs/gdir.yaml"
+    log:
+        "logs/figures/page_{page}.log",
     shell:
         "python -m gdir.figures table-html {input.md} --out {output} > {log} 2>&1"
