@@ -462,3 +462,20 @@ def test_claims_md_is_a_report_page_with_its_anchors():
     for c in cl.claims():
         assert f'<h2 id="{c.id.lower()}">' in page and f'href="#{c.id.lower()}"' in page
     assert "<blockquote>" in page
+
+
+def test_new_environments_view_reads_whatever_non_paper_results_are_present():
+    rows = [
+        make_row("unwalled-maze-37", GECG, True, first_solve_run=1, solve_count=100),
+        make_row("unwalled-maze-37", GEC, True, first_solve_run=3, solve_count=98),
+        make_row("walled-maze-10", GECG, True, first_solve_run=9),  # a paper environment: not in the view
+        make_row("walled-maze-10", GEC, True, first_solve_run=1),
+    ]
+    recs = cl.views.beyond_view(cl.views.records(to_frame(rows)))
+    assert {r["env_base"] for r in recs} == {"unwalled-maze-37"}
+    v = cl.by_id("C30").evaluate_beyond(cl.View(recs))
+    assert v.status == HOLDS and v.parts[0].counts == (1, 0, 0)
+    assert cl.by_id("C43").evaluate_beyond(cl.View(recs)).status == cl.NA  # needs both kinds
+    assert cl.by_id("C07").beyond is None  # about named paper environments
+    text = cl.render(cl.audit(to_frame(rows), to_frame(rows), PUB, reps=10, claims=[cl.by_id("C30")]))
+    assert "## New environments" in text and "unwalled-maze-37" in text

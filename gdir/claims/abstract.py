@@ -9,6 +9,8 @@ from gdir.claims.common import (
     GO_EXPLORE,
     PPO,
     TD_Q_TRAIN,
+    beyond_gdir_faster,
+    beyond_replay_rate,
     comparison,
     faster,
     finite_min,
@@ -28,6 +30,7 @@ SECTION = "Abstract"
 
 @claim(
     "C01",
+    beyond=beyond_gdir_faster("all"),
     section=SECTION,
     tables=(1, 3),
     quote=(
@@ -118,6 +121,7 @@ def abstract_faster_than_baselines(v: View):
 
 @claim(
     "C47",
+    beyond=beyond_replay_rate,
     section=SECTION,
     tables=(8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19),
     quote=(

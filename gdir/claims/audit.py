@@ -11,6 +11,7 @@ from gdir.claims.stats import REPS, probability_of_improvement_ci, score_tables,
 from gdir.claims.views import (
     CLEAN_ROOT,
     View,
+    beyond_view,
     clean_view,
     instance_view,
     instances,
@@ -72,6 +73,9 @@ class Audit:
     seeds: Across
     instances: Across
     rliable: list
+    beyond: Verdict | None = None
+    """Over the new environments (:func:`gdir.claims.views.beyond_view`), for a claim that is not
+    about a specific environment of the paper."""
 
     def verdict(self, evaluation: str) -> Verdict:
         return getattr(self, evaluation)
@@ -125,6 +129,7 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
         "clean": View(clean_view(clean, paper), "clean"),
     }
     seed_views, inst_views = build_views(paper)
+    beyond = View(beyond_view(paper), "new environments")
     tables: dict[str, dict] = {}
     cache: dict[tuple, tuple] = {}
     out = []
@@ -161,6 +166,7 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
                 across(c, seed_views, verdicts["paper"]),
                 across(c, inst_views, verdicts["paper"]),
                 stats,
+                c.evaluate_beyond(beyond),
             )
         )
     return out

@@ -363,3 +363,92 @@ def strict_best(v: View, env: str, agent: str, others, stat: str | None = None, 
 def tie_as_for(item: Item) -> Item:
     """The lenient reading of a superlative: a shared best counts as the best."""
     return Item(item.label, FOR, item.detail) if item.outcome == TIE else item
+
+
+# --- the same statements over the new environments (the registry's environments beyond the paper) --
+
+
+def beyond_gdir_faster(quantifier: str, kind: str | None = None):
+    """GDIR twins faster, over the twins present in the view (of one kind, or all)."""
+
+    def predicate(v: View) -> Part:
+        envs = [e for e in v.envs() if kind is None or env_kind(e) == kind]
+        return Part("the GDIR twin first solves in fewer runs", quantifier, tuple(present_twin_items(v, envs)))
+
+    return predicate
+
+
+def beyond_solve_chance(v: View) -> Part:
+    items = [
+        compare(
+            f"{e}: {lab(g)} vs {lab(n)}: runs solved", v.solve_count(e, g), v.solve_count(e, n), lower_is_better=False
+        )
+        for e in v.envs()
+        for g, n in TWINS
+        if v.has(e, g) and v.has(e, n)
+    ]
+    return Part("GDIR solves more runs", "some", tuple(items))
+
+
+def beyond_repeats(v: View) -> Part:
+    items = [
+        repeats_solution(v, e, a) for e in v.envs() for a in GO_EXPLORE if v.has(e, a, True) and v.solved(e, a, True)
+    ]
+    return Part("with replay, every run after the first solve solves", "all", tuple(items))
+
+
+def beyond_replay_rate(v: View) -> Part:
+    pairs = [(e, a) for e in v.envs() for a in GO_EXPLORE if v.has(e, a, True) and v.has(e, a, False)]
+    items = [
+        compare(
+            f"{e}: {lab(a)} with vs without replay",
+            v.solve_count(e, a, True),
+            v.solve_count(e, a, False),
+            lower_is_better=False,
+        )
+        for e, a in pairs
+        if v.solved(e, a, True) or v.solved(e, a, False)
+    ]
+    return Part("higher solve rate with replay", "all", tuple(items))
+
+
+def beyond_count_discrete(v: View) -> Part:
+    cells = {
+        k: [(e, a) for e in v.envs() if env_kind(e) == k for a in COUNT_AGENTS if v.has(e, a)]
+        for k in ("discrete", "continuous")
+    }
+    if not cells["discrete"] or not cells["continuous"]:
+        return Part("solves more of the discrete environments", "all", ())
+    d = sum(v.solved(e, a) for e, a in cells["discrete"]) / len(cells["discrete"])
+    c = sum(v.solved(e, a) for e, a in cells["continuous"]) / len(cells["continuous"])
+    return Part(
+        "solves more of the discrete environments",
+        "all",
+        (check("solved fraction, discrete vs continuous", d > c, f"{d:.2f} vs {c:.2f}"),),
+    )
+
+
+def beyond_random_worst(v: View) -> Part:
+    items = []
+    for e in v.envs():
+        if not v.has(e, "random"):
+            continue
+        r = v.first(e, "random")
+        items += [
+            check(f"{e}: {lab(a)} vs Random", v.first(e, a) <= r, f"{fs(v.first(e, a))} vs {fs(r)}")
+            for a in LEARNERS[1:]
+            if v.has(e, a)
+        ]
+    return Part("no agent slower than Random", "all", tuple(items))
+
+
+def beyond_count_vs_td_q(v: View) -> Part:
+    items = []
+    for e in v.envs():
+        tdq = [v.first(e, t) for t in TD_Q_TRAIN if v.has(e, t)]
+        if not tdq:
+            continue
+        items += [
+            compare(f"{e}: {lab(a)} vs TD/Q (Train)", v.first(e, a), min(tdq), fmt=fs) for a in (GEC, EC) if v.has(e, a)
+        ]
+    return Part("faster than TD/Q", "most", tuple(items))

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from gdir.claims.common import CONTINUOUS, COUNT_AGENTS, DISCRETE, solved_fraction
+from gdir.claims.common import CONTINUOUS, COUNT_AGENTS, DISCRETE, beyond_count_discrete, solved_fraction
 from gdir.claims.engine import ALL, Part, check, claim
 from gdir.claims.views import View
 
 
 @claim(
     "C43",
+    beyond=beyond_count_discrete,
     section="7 Conclusion and future work",
     paragraph="Incorporating Neural Networks for Generalization",
     tables=(1, 3),

@@ -18,6 +18,10 @@ from gdir.claims.common import (
     TD_Q_TRAIN,
     TWINS,
     UNWALLED,
+    beyond_count_vs_td_q,
+    beyond_gdir_faster,
+    beyond_replay_rate,
+    beyond_solve_chance,
     comparison,
     faster,
     finite_min,
@@ -37,6 +41,7 @@ COUNT_PARA = "Advantage of Count-based Go-Explore and Hippocampal Replay"
 
 @claim(
     "C30",
+    beyond=beyond_gdir_faster("trend"),
     section=SECTION,
     paragraph=GDIR_PARA,
     tables=(1, 3),
@@ -56,6 +61,7 @@ def gdir_significantly_faster(v: View):
 
 @claim(
     "C70",
+    beyond=beyond_gdir_faster("all", "continuous"),
     section=SECTION,
     paragraph=GDIR_PARA,
     tables=(3,),
@@ -70,6 +76,7 @@ def gdir_fast_adaptation_continuous(v: View):
 
 @claim(
     "C71",
+    beyond=beyond_solve_chance,
     section=SECTION,
     paragraph=GDIR_PARA,
     tables=(1, 3),
@@ -109,6 +116,7 @@ def _count_vs_td_q(v: View):
 
 @claim(
     "C31",
+    beyond=beyond_count_vs_td_q,
     section=SECTION,
     paragraph=COUNT_PARA,
     tables=(*range(8, 36), 37, 38),
@@ -180,6 +188,7 @@ def count_gdir_faster_than_ppo_everywhere(v: View):
 
 @claim(
     "C72",
+    beyond=beyond_replay_rate,
     section=SECTION,
     paragraph=COUNT_PARA,
     tables=(8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19),

@@ -218,6 +218,9 @@ class Claim:
     lenient: Reading | None = None
     compare: Callable | None = None
     order: int = 0
+    beyond: Callable | None = None
+    """The claim's predicate over the environments beyond the paper (View -> Part | [Part]), for
+    a claim that is not about a specific environment of the paper; None: not applicable."""
 
     @property
     def where(self) -> str:
@@ -244,6 +247,15 @@ class Claim:
 
     def evaluate_lenient(self, view) -> Verdict | None:
         return None if self.lenient is None else self.evaluate(view, self.lenient.func)
+
+    def evaluate_beyond(self, view) -> Verdict | None:
+        """The verdict over the new environments' view; not checkable when none of its items exists."""
+        if self.beyond is None:
+            return None
+        v = self.evaluate(view, self.beyond)
+        if v.status != NA and not any(p.items for p in v.parts):
+            return Verdict(NA, missing="no cell it reads exists in the new environments")
+        return v
 
 
 def _ranges(nums: list[int]) -> str:
@@ -304,6 +316,7 @@ def claim(
     notes: str = "",
     lenient: tuple[str, Callable] | None = None,
     compare: Callable | None = None,
+    beyond: Callable | None = None,
     registry: Registry | None = None,
 ):
     """Register the decorated predicate (View -> Part | [Part]) as claim ``cid``."""
@@ -332,6 +345,7 @@ def claim(
             lenient=None if lenient is None else Reading(" ".join(lenient[0].split()), lenient[1]),
             compare=compare,
             order=_COUNTER[0],
+            beyond=beyond,
         )
         (REGISTRY if registry is None else registry).add(c)
         func.claim = c

@@ -8,6 +8,9 @@ from gdir.claims.common import (
     GO_EXPLORE,
     MAZES,
     PAPER_ENVS,
+    beyond_gdir_faster,
+    beyond_repeats,
+    beyond_replay_rate,
     comparison,
     gdir_faster,
     multiple_environments,
@@ -25,6 +28,7 @@ SECTION = "1 Introduction"
 
 @claim(
     "C44",
+    beyond=beyond_gdir_faster("all"),
     section=SECTION,
     paragraph="Our Contributions",
     tables=(1, 3),
@@ -46,6 +50,7 @@ def contribution_gdir_faster(v: View):
 
 @claim(
     "C45",
+    beyond=beyond_replay_rate,
     section=SECTION,
     paragraph="Our Contributions",
     tables=(8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19),
@@ -75,6 +80,7 @@ def contribution_replay(v: View):
 
 @claim(
     "C46",
+    beyond=beyond_repeats,
     section=SECTION,
     tables=(*range(8, 36), 37, 38),
     quote=(

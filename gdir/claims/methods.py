@@ -13,6 +13,7 @@ from gdir.claims.common import (
     PAPER_ENVS,
     PPO,
     RANGES,
+    beyond_random_worst,
     comparison,
     faster,
     lab,
@@ -27,6 +28,7 @@ SECTION = "3 Methods"
 
 @claim(
     "C48",
+    beyond=beyond_random_worst,
     section=SECTION,
     tables=(*range(8, 36), 37, 38),
     quote="It is the simplest and serves as the worst-case baseline for all other agents.",

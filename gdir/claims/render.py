@@ -191,6 +191,41 @@ def findings(audits: list[Audit]) -> list[str]:
     return lines + [""]
 
 
+def beyond_lines(audits: list[Audit]) -> list[str]:
+    """The claims that are not about a specific environment of the paper, over the environments
+    beyond it whose results are present (the registry's other families and sizes)."""
+    general = [a for a in audits if a.beyond is not None]
+    if not general:
+        return []
+    envs = sorted(
+        {
+            k[0]
+            for a in general
+            for p in a.beyond.parts
+            for i in p.items
+            for k in [(i.label.split(":", 1)[0],)]
+            if ":" in i.label
+        }
+    )
+    lines = [
+        "",
+        "## New environments",
+        "",
+        "The claims that are not about a specific environment of the paper, evaluated on trial 0 of the environments "
+        "beyond it whose results are present (other sizes of the paper's families, other families of the registry; "
+        "computed by other rules), under the same rule. "
+        + (f"Environments read: {', '.join(envs)}." if envs else "No such result is present."),
+        "",
+        "| id | claim | new environments |",
+        "|---|---|---|",
+    ]
+    for a in general:
+        q = a.claim.quote if len(a.claim.quote) <= 70 else a.claim.quote[:67] + "..."
+        text = a.beyond.missing if a.beyond.status == NA else a.beyond.brief(2)
+        lines.append(f"| {_anchor(a.claim.id)} | {_esc(q)} | {a.beyond.status}: {_esc(text)} |")
+    return lines
+
+
 def render(audits: list[Audit]) -> str:
     cov = coverage.summary([a.claim for a in audits])
     lines = [
@@ -234,6 +269,7 @@ def render(audits: list[Audit]) -> str:
             f"| {_anchor(c.id)} | {_esc(c.where)} | {_esc(q)} | {SHORT[a.published.status]} | {SHORT[a.paper.status]} | "
             f"{SHORT[a.clean.status]} | {_short_across(a.seeds)} | {_short_across(a.instances)} |"
         )
+    lines += beyond_lines(audits)
     for a in audits:
         c = a.claim
         lines += [
@@ -258,6 +294,11 @@ def render(audits: list[Audit]) -> str:
             for w in EVALUATIONS:
                 if a.lenient[w].status != a.verdict(w).status:
                     lines.append(f"  - {w}: {_esc(a.lenient[w].brief())}")
+        if a.beyond is not None:
+            lines.append(
+                f"- **New environments**: {a.beyond.status}"
+                + ("" if a.beyond.status == NA else f": {_esc(a.beyond.brief())}")
+            )
         lines.append(f"- **Across seeds**: {_across_text(a.seeds, 'trial')}")
         lines.append(f"- **Across instances**: {_across_text(a.instances, 'draw')}")
         for label, axis, st in a.rliable:

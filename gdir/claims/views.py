@@ -415,6 +415,18 @@ def clean_view(clean_frame, paper_frame) -> list[dict]:
     return c + p
 
 
+def paper_envs() -> frozenset[str]:
+    """The environments of the paper's tables (Tables 8-35, 37, 38)."""
+    return frozenset(env for env, _ in AGENT_TABLES.values())
+
+
+def beyond_view(frame) -> list[dict]:
+    """The new environments: trial 0 and instance 1 of every cell whose environment is not one
+    of the paper's (the registry's other families, other sizes), whatever results are present."""
+    paper = paper_envs()
+    return [r for r in paper_view(frame) if r["env_base"] not in paper]
+
+
 def seed_trials(frame) -> list[int]:
     recs = _recs(frame)
     return sorted(
