@@ -239,7 +239,11 @@ def render(audits: list[Audit]) -> str:
         f"{cov['not_checkable']} not checkable (listed at the end with the reason). Section 2 (related work) "
         "describes other papers and is not audited.",
         "",
-        "Each claim is evaluated on the **published** numbers (the appendix tables, `paper_tables/published/`), on "
+    ]
+    lines += findings(audits)
+    lines += rule_lines()
+    lines += [
+        "- The views. Each claim is evaluated on the **published** numbers (the appendix tables, `paper_tables/published/`), on "
         "our **paper**-fidelity results (trial 0, instance 1), under **clean** fidelity (`results-clean-r100/`: the "
         "Go-Explore variants with every quirk of `gdir/fidelity.py` off; tabular agents and PPO have no quirk and "
         "keep their paper cells), and **across seeds and instances**: in how many of the extra trials k (trial k "
@@ -253,8 +257,6 @@ def render(audits: list[Audit]) -> str:
         "our reading), not a bug.",
         "",
     ]
-    lines += findings(audits)
-    lines += rule_lines()
     lines += ["## Overview", ""] + _counts(audits) + [""]
     lines += [
         "Seeds and instances: the views that change a cell the claim reads, as holds / with exceptions / fails (/ not checkable).",
