@@ -77,7 +77,14 @@ def cmd_run_many(args) -> int:
 def cmd_cells(args) -> int:
     from gdir import experiments as ex
 
-    for cell in ex.CELL_GROUPS[args.group]():
+    if args.env:  # environments beyond the paper: every agent row that applies to them
+        try:
+            cells = ex.beyond_base_cells(args.env)
+        except ex.CellError as exc:
+            return _fail(str(exc))
+    else:
+        cells = ex.CELL_GROUPS[args.group]()
+    for cell in cells:
         print(cell.id)
     return 0
 
@@ -255,6 +262,12 @@ def main(argv: list[str] | None = None) -> int:
     from gdir.experiments import CELL_GROUPS
 
     p.add_argument("group", nargs="?", default="discrete", choices=tuple(CELL_GROUPS))
+    p.add_argument(
+        "--env",
+        action="append",
+        default=[],
+        help="instead: trial 0 of every agent row of the paper on this env id (repeat)",
+    )
     p.set_defaults(func=cmd_cells)
 
     p = sub.add_parser("envs", help="list the environment families (the paper's and the gdir.envs plugins')")

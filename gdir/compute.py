@@ -28,11 +28,13 @@ RESTARTS_ENV = "GDIR_SOURCES_RESTARTS"
 
 
 def compute_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
-    """The result document of ``cell`` without provenance."""
-    if cell.family == "ppo":
-        from gdir.agents.ppo import run_ppo_cell
+    """The result document of ``cell`` without provenance: its agent family's own protocol
+    (:attr:`gdir.registry.AgentFamily.compute`, PPO), else Algorithm 4."""
+    from gdir import registry
 
-        return run_ppo_cell(cell)
+    family = registry.agent_family(cell.family)
+    if family.compute is not None:
+        return registry.resolve(family.compute)(cell)
     from gdir.evaluate import run_cell
 
     return run_cell(cell, fidelity)

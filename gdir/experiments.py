@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from functools import cache
 
-from gdir import cell as _cell
 from gdir import registry
 from gdir.cell import (  # noqa: F401  (re-exported)
     RANDOM_RANGES,
@@ -115,16 +114,17 @@ TABLE_AGENTS = (
 )
 #: ``AGENT_ROWS``: ``(row label, agent)`` of the per-agent tables, the labels the registry's;
 #: ``TABLE3_PPO_ROWS``: Table 3's PPO rows ``(row label, agent)``, averaged over the sets of
-#: Tables 36 and 39; and the agent lists of :mod:`gdir.cell` (re-exported).  Read from the
+#: Tables 36 and 39; ``TABULAR_AGENTS``, ``GO_EXPLORE_AGENTS``, ``PPO_AGENTS``: the agents of
+#: each family, ``AGENT_PATTERNS`` all (a parametrised one as its pattern).  Read from the
 #: registry when first asked for (:func:`__getattr__`), so that importing the grid imports no
 #: agent module.
 _FROM_REGISTRY = {
     "AGENT_ROWS": lambda: tuple((registry.agent_label(a), a) for a in TABLE_AGENTS),
-    "TABLE3_PPO_ROWS": lambda: tuple((registry.agent_label(a), a) for a in _cell.PPO_AGENTS),
-    "TABULAR_AGENTS": lambda: _cell.TABULAR_AGENTS,
-    "GO_EXPLORE_AGENTS": lambda: _cell.GO_EXPLORE_AGENTS,
-    "PPO_AGENTS": lambda: _cell.PPO_AGENTS,
-    "AGENT_PATTERNS": lambda: _cell.AGENT_PATTERNS,
+    "TABLE3_PPO_ROWS": lambda: tuple((registry.agent_label(a), a) for a in registry.agent_names("ppo")),
+    "TABULAR_AGENTS": lambda: registry.agent_names("tabular"),
+    "GO_EXPLORE_AGENTS": lambda: registry.agent_names("go-explore"),
+    "PPO_AGENTS": lambda: registry.agent_names("ppo"),
+    "AGENT_PATTERNS": lambda: registry.agent_names(parametrised=True),
 }
 
 
@@ -270,7 +270,7 @@ def verification_sample(results_root="results") -> list[Cell]:
         "cartpole-50-s2/explore-count-gdir/replay/trial-0",
     ]
     cells = [parse_cell(i) for i in ids]
-    for agent in _cell.PPO_AGENTS:
+    for agent in registry.agent_names("ppo"):
         best = None
         for c in ppo_cells():
             p = Path(results_root) / f"{c.id}.json"
@@ -296,9 +296,9 @@ def extra_env(env: str) -> str:
     try:
         family, _, instance = registry.lookup_env(env)
     except (registry.EnvIdError, registry.RegistryError) as exc:
-        raise CellError(f"extra_envs: {exc}") from None
+        raise CellError(str(exc)) from None
     if instance != 1:
-        raise CellError(f"extra_envs: {env!r} names instance {instance}; list the plain id, the grid adds instances")
+        raise CellError(f"env {env!r} names instance {instance}; list the plain id, the grid adds instances")
     return env
 
 

@@ -234,11 +234,15 @@ def cell_stats(sub, name: str) -> dict | None:
     return out
 
 
-def robustness_report(frame, published: dict, seeds: int, instances: int) -> dict:
+def robustness_report(frame, published: dict, seeds: int, instances: int, rows=None) -> dict:
     """Every base cell's paper value, trial-0 value and its seed and instance statistics,
-    plus the probabilities of improvement; a plain dict ready for rendering or JSON."""
+    plus the probabilities of improvement; a plain dict ready for rendering or JSON.
+
+    ``rows``: ``(table, row label, cell)`` of the base cells (default :func:`base_rows`, the
+    paper's; an environment beyond the paper has table None and no paper value)."""
+    rows = base_rows() if rows is None else list(rows)
     cells = []
-    for table, label, cell in base_rows():
+    for table, label, cell in rows:
         t0, invariant, by_seed, by_instance = variation(frame, cell, seeds, instances)
         if t0 is None:
             continue
@@ -249,7 +253,7 @@ def robustness_report(frame, published: dict, seeds: int, instances: int) -> dic
             "env": cell.env,
             "agent": cell.agent,
             "replay": cell.replay,
-            "paper": _paper_first_solve(published, table, label),
+            "paper": None if table is None else _paper_first_solve(published, table, label),
             "ours": int(t0["first_solve_run_budget"]),
             "ours_solved": int(t0["solve_count"]) > 0,
             "draws": None if _isna(t0["random_draws"]) else int(t0["random_draws"]),
@@ -260,10 +264,10 @@ def robustness_report(frame, published: dict, seeds: int, instances: int) -> dic
         cells.append(entry)
     from gdir import experiments as ex
 
-    envs = sorted({e["env"] for e in cells}, key=[c.env for _, _, c in base_rows()].index)
+    envs = sorted({e["env"] for e in cells}, key=[c.env for _, _, c in rows].index)
     skipped = {env: ex.skipped_instances(env, instances) for env in envs if ex.skipped_instances(env, instances)}
     return {"seeds": seeds, "instances": instances, "reps": REPS, "cells": cells, "skipped_instances": skipped,
-            "improvements": improvements(frame, seeds, instances)}
+            "improvements": improvements(frame, seeds, instances, rows)}
 
 
 def _score_column(sub, n: int):
@@ -273,15 +277,16 @@ def _score_column(sub, n: int):
     return -_scores(sub, "first_solve_run_budget")[:n][:, None]
 
 
-def improvements(frame, seeds: int, instances: int) -> list[dict]:
+def improvements(frame, seeds: int, instances: int, rows=None) -> list[dict]:
     """P(first solve sooner) of GDIR over its twin and of replay over no replay, per environment.
 
-    Over seeds and over instances; the comparison uses the runs both sides have.
+    Over seeds and over instances; the comparison uses the runs both sides have.  ``rows`` as
+    in :func:`robustness_report`.
     """
     from gdir import registry
 
     by_key = {}
-    for table, _, cell in base_rows():
+    for table, _, cell in base_rows() if rows is None else rows:
         by_key[(cell.env, cell.agent, cell.replay)] = (table, cell)
     pairs = []
     for env, agent, replay in by_key:
@@ -364,7 +369,8 @@ def _rows(report) -> list[list[str]]:
         # a no-replay row is marked only where the agent has replay (the Go-Explore variants)
         agent = e["row"] + ("" if e["replay"] or not registry.agent(e["agent"]).replay else " (no replay)")
         paper = "" if e["paper"] is None else _fmt(e["paper"])
-        rows.append([str(e["table"]), e["env"], agent, paper, _fmt(e["ours"])] + _seed_cell(e) + _instance_cell(e))
+        table = "" if e["table"] is None else str(e["table"])
+        rows.append([table, e["env"], agent, paper, _fmt(e["ours"])] + _seed_cell(e) + _instance_cell(e))
     return rows
 
 

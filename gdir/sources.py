@@ -51,6 +51,11 @@ ROOT = Path(__file__).resolve().parent.parent
 
 _compiled: dict[str, bytes] = {}
 """Repository-relative path -> the source bytes this process compiled for it."""
+_files: dict[str, Path] = {}
+"""Module path -> its file, for the modules of watched packages outside the checkout."""
+_packages: set[str] = {PACKAGE}
+"""Top-level packages whose modules the hook records: gdir, and the packages of environment
+plugins (:func:`watch`, called by :mod:`gdir.registry` before it loads a plugin)."""
 _unknown: dict[str, str] = {}
 """Repository-relative path -> why the bytes that ran are not known."""
 
@@ -88,16 +93,39 @@ class _RecordingLoader(importlib.machinery.SourceFileLoader):
         path = self.get_filename(fullname)
         data = self.get_data(path)
         code = self.source_to_code(data, path)
-        _compiled[_rel(path)] = data
-        _unknown.pop(_rel(path), None)
+        rel = _rel(path)
+        if fullname.split(".")[0] != PACKAGE:  # a plugin's module: keyed by its import path
+            rel = fullname.replace(".", "/") + ("/__init__.py" if self.is_package(fullname) else ".py")
+            _files[rel] = Path(path)
+        _compiled[rel] = data
+        _unknown.pop(rel, None)
         return code
 
 
+def watch(package: str) -> None:
+    """Record the modules of top-level ``package`` too (an environment plugin's), keyed by their
+    import path (``byo_pkg/envs.py``), so that a cell of a plugin's environment hashes the bytes
+    that ran.  Call before the package is imported; a module imported before is unknown."""
+    package = package.split(".")[0]
+    if package in _packages:
+        return
+    _packages.add(package)
+    for name in list(sys.modules):
+        if name == package or name.startswith(package + "."):
+            mod = sys.modules[name]
+            origin = getattr(getattr(mod, "__spec__", None), "origin", None)
+            if origin and origin.endswith(".py"):
+                rel = name.replace(".", "/") + ("/__init__.py" if origin.endswith("__init__.py") else ".py")
+                _unknown[rel] = "imported before the recording hook watched its package"
+
+
 class _Finder(importlib.abc.MetaPathFinder):
-    """Finds ``gdir.*`` modules as Python's path finder would, loaded by :class:`_RecordingLoader`."""
+    """Finds ``gdir.*`` modules (and those of watched packages) as Python's path finder would,
+    loaded by :class:`_RecordingLoader`."""
 
     def find_spec(self, fullname, path, target=None):
-        if not fullname.startswith(PACKAGE + "."):
+        top = fullname.split(".")[0]
+        if not fullname.startswith(PACKAGE + ".") and (top == PACKAGE or top not in _packages):
             return None
         spec = importlib.machinery.PathFinder.find_spec(fullname, path)
         if spec is None or type(spec.loader) is not importlib.machinery.SourceFileLoader:
@@ -155,7 +183,7 @@ def compiled_bytes(rel: str) -> bytes:
         if not installed():
             raise SourcesChanged(f"{rel}: the recording import hook is not installed (gdir.sources.install)")
         importlib.import_module(module_name(rel))
-        if rel not in _compiled:
+        if rel not in _compiled and rel not in _unknown:
             _unknown[rel] = "loaded by another loader than the recording hook"
     if rel in _unknown:
         raise SourcesChanged(f"the code that ran is unknown: {rel} ({_unknown[rel]})")
@@ -176,10 +204,25 @@ def hash_compiled(modules: Iterable[str]) -> str:
     return _digest((rel, compiled_bytes(rel)) for rel in modules)
 
 
+def _file(rel: str, base: Path) -> Path:
+    """The file of module path ``rel``: under ``base``, else a watched plugin's (where it was
+    imported from, or where it would be)."""
+    path = base / rel
+    if path.exists() or rel.split("/")[0] == PACKAGE:
+        return path
+    if rel in _files:
+        return _files[rel]
+    from importlib.util import find_spec
+
+    spec = find_spec(module_name(rel))
+    return Path(spec.origin) if spec is not None and spec.origin else path
+
+
 def hash_files(modules: Iterable[str], root: str | Path | None = None) -> str:
-    """The code hash of ``modules`` over the files under ``root`` (default: this checkout) now."""
+    """The code hash of ``modules`` over the files under ``root`` (default: this checkout) now;
+    a plugin's modules (outside the checkout) where Python finds them."""
     base = Path(root) if root is not None else ROOT
-    return _digest((rel, (base / rel).read_bytes()) for rel in modules)
+    return _digest((rel, _file(rel, base).read_bytes()) for rel in modules)
 
 
 def compiled_code_hash(cell) -> str:
@@ -201,7 +244,7 @@ def changed(modules: Iterable[str]) -> list[str]:
     out = []
     for rel in modules:
         try:
-            same = (ROOT / rel).read_bytes() == compiled_bytes(rel)
+            same = _file(rel, ROOT).read_bytes() == compiled_bytes(rel)
         except (OSError, SourcesChanged):
             same = False
         if not same:

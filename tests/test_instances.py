@@ -190,8 +190,15 @@ def test_seed_invariant_cells_do_not_change_with_the_trial():
 
 
 def test_robustness_grid_shape():
+    from gdir import registry
+
     base = ex.robustness_base_cells()
-    assert len(base) == 245 and not any(c.random_range or c.family == "ppo" for c in base)
+    # the rows of Tables 8-19, 25-35, 37, 38: every table agent with replay, the agents that have
+    # replay without it (245 in the paper)
+    with_replay = sum(replay for _, replay in ex.AGENT_TABLES.values())
+    n_replay = sum(registry.agent(a).replay for a in ex.TABLE_AGENTS)
+    rows = with_replay * len(ex.TABLE_AGENTS) + (len(ex.AGENT_TABLES) - with_replay) * n_replay
+    assert len(base) == rows == 245 and not any(c.random_range or c.family == "ppo" for c in base)
     cells = ex.robustness_cells(lambda c: c.agent == "random", seeds=3, instances=2)
     randoms = [c for c in base if c.agent == "random"]
     seeds = [c for c in cells if c.trial > 0]

@@ -86,15 +86,18 @@ def test_robustness_plans_seeds_of_seed_dependent_cells_and_instances_in_one_pas
     text = _dry_run(tmp_path, "robustness", "--config", "robustness_seeds=2", "robustness_instances=3")
     # The verdicts it planned from, one per base cell, from the trial-0 results.
     verdicts = (tmp_path / "logs" / "robustness" / "planned-seed-dependence.csv").read_text().splitlines()
-    assert verdicts[0] == "cell,seed_invariant" and len(verdicts) == 1 + 245
+    n_base = len(ex.robustness_base_cells())  # the rows of Tables 8-19, 25-35, 37, 38: 245
+    assert verdicts[0] == "cell,seed_invariant" and len(verdicts) == 1 + n_base
     dependent = {line.split(",")[0] for line in verdicts[1:] if line.endswith(",false")}
-    assert (len(dependent), 245 - len(dependent)) == (145, 100)  # every count-based agent breaks no tie at random
+    assert (len(dependent), n_base - len(dependent)) == (145, 100)  # every count-based agent breaks no tie at random
     for cell in ex.robustness_base_cells():
         doc = json.loads((tmp_path / "results" / f"{cell.id}.json").read_text())
         assert (cell.id in dependent) == any(r["draws"] for r in doc["runs_detail"]), cell.id
 
     counts = _counts(text)
-    with_instances = 3 * 17 + 8 * 11  # unwalled mazes 10, 20, 100 and the eight classic envs
+    # the unwalled mazes 10, 20, 100 (17 rows each) and the eight classic envs (11 rows each)
+    with_instances = sum(ex.has_instances(c.env) for c in ex.robustness_base_cells())
+    assert with_instances == 3 * 17 + 8 * 11
     planned = _shard_cells(tmp_path, text)
     assert len(planned) == len(set(planned))  # no cell twice
     grid = ex.robustness_cells(lambda c: c.id in dependent, 2, 3)
@@ -135,7 +138,7 @@ def test_a_verdict_that_changes_when_trial_0_is_recomputed_stops_the_run(tmp_pat
     )
     assert out.returncode == 2, out.stderr
     assert cid in out.stderr and "seeds were not planned; run the command again" in out.stderr
-    assert (tmp_path / "v.csv").read_text().count("\n") == 1 + 245  # the verdicts are written all the same
+    assert (tmp_path / "v.csv").read_text().count("\n") == 1 + len(ex.robustness_base_cells())  # the verdicts are written all the same
     planned.write_text(f"cell,seed_invariant\n{cid},false\n")
     ok = subprocess.run(
         [

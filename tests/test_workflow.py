@@ -21,6 +21,7 @@ import pytest
 from conftest import require, require_file
 
 from gdir import experiments as ex
+from gdir.envs import parse_env_id
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
@@ -132,10 +133,8 @@ def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
         out = _dry_run(project, "all")
     finally:
         module.write_bytes(original)
-    go_explore = {"go-explore", "go-explore-gdir", "go-explore-count", "go-explore-count-gdir", "explore-count"}
-    go_explore |= {"explore-count-gdir"} | {f"explore-count-random-{r}" for r in (1, 5, 10, 20, 50)}
-    expected = {c.id for c in ex.discrete_cells() + ex.continuous_cells() if c.agent in go_explore}
-    assert len(expected) == 200
+    expected = {c.id for c in ex.discrete_cells() + ex.continuous_cells() if c.family == "go-explore"}
+    assert len(expected) == 200  # 6 variants x 25 tables' environments, 50 random-range trials
     assert _planned_cells(out, project) == expected
     assert _counts(out).get("cell", 0) == 0 and 0 < _counts(out)["shard"] <= 40  # in shards, not 200 jobs
     # Restored content: up to date again, whatever the file's time.
@@ -150,7 +149,7 @@ def test_editing_an_environment_module_plans_exactly_its_cells(project):
         out = _dry_run(project, "all")
     finally:
         hanoi.write_text(original)
-    hanoi_cells = {c.id for c in ex.all_cells() if c.env.startswith("hanoi-")}
+    hanoi_cells = {c.id for c in ex.all_cells() if parse_env_id(c.env)[0] == "hanoi"}
     assert len(hanoi_cells) == 22
     assert _planned_cells(out, project) == hanoi_cells
 

@@ -17,6 +17,8 @@ register_agent_family(
         modules=("gdir/agents/ppo.py",),
         common=("gdir/summary.py",),
         grammar=False,
+        compute="gdir.agents.ppo:run_ppo_cell",
+        quirks=False,
         order=3,
     )
 )

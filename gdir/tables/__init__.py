@@ -26,6 +26,7 @@ from gdir.tables.agents import (
     ENV_TITLES,
     agent_table,
     agent_values,
+    env_table,
 )
 from gdir.tables.data import TableData
 from gdir.tables.format import (
@@ -65,6 +66,7 @@ __all__ = [
     "agent_table",
     "agent_values",
     "bold_best",
+    "env_table",
     "fmt_int",
     "fmt_steps",
     "md_escape",

@@ -44,10 +44,16 @@ def results_of(cells, root) -> dict[str, dict]:
 
 def agent_table(number: int, root) -> TableData:
     """Per-agent results of one environment (Tables 8-19, 25-35, 37, 38)."""
-    rows_cells = ex.table_rows(number)
+    env, replay = ex.AGENT_TABLES[number]
+    return env_table(env, replay, root, number)
+
+
+def env_table(env: str, replay: bool, root, number: int = 0) -> TableData:
+    """Per-agent results of any environment, a plugin's included: the rows of a paper table
+    (:func:`gdir.experiments.agent_rows`), Tables 8-38's columns and bolding."""
+    rows_cells = ex.agent_rows(env, replay)
     res = results_of([c for _, c in rows_cells], root)
     rows = [(label, agent_values(res.get(c.id))) for label, c in rows_cells]
-    env, replay = ex.AGENT_TABLES[number]
     caption = f"Performance results for {env_title(env)}" + ("" if replay else " (Without Hippocampal Replay)")
     return TableData(
         number,
