@@ -138,7 +138,8 @@ def test_a_verdict_that_changes_when_trial_0_is_recomputed_stops_the_run(tmp_pat
     )
     assert out.returncode == 2, out.stderr
     assert cid in out.stderr and "seeds were not planned; run the command again" in out.stderr
-    assert (tmp_path / "v.csv").read_text().count("\n") == 1 + len(ex.robustness_base_cells())  # the verdicts are written all the same
+    # the verdicts are written all the same, one per base cell
+    assert (tmp_path / "v.csv").read_text().count("\n") == 1 + len(ex.robustness_base_cells())
     planned.write_text(f"cell,seed_invariant\n{cid},false\n")
     ok = subprocess.run(
         [
