@@ -197,7 +197,7 @@ def test_a_registration_plans_no_paper_cell(site, tmp_path):
             args += ["--config", f"extra_envs=[{ENV}]"]
         out = subprocess.run(args, cwd=project, capture_output=True, text=True, env=env, timeout=600)
         assert out.returncode == 0, out.stdout + out.stderr
-        return _planned_cells(out.stdout + out.stderr)
+        return _planned_cells(out.stdout + out.stderr, project)
 
     without = planned(False)
     assert planned(True) == without
