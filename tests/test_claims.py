@@ -413,7 +413,7 @@ def test_missing_results_folder_is_a_one_line_error(tmp_path, capsys, which):
     args[args.index(which) + 1] = str(tmp_path / "nowhere")
     assert cl.main(args) == 1
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and str(tmp_path / "nowhere") in err and "missing" in err
+    assert "\n" not in err and f"results folder {tmp_path / 'nowhere'} is missing" in err
     assert not out.exists()
 
 
