@@ -85,7 +85,7 @@ def across(claim_: Claim, views: list[View], reference: Verdict | str = HOLDS) -
     """The claim's verdict in each view in which a cell it reads differs from the paper view;
     ``reference``: its verdict on the paper view."""
     ref = reference if isinstance(reference, Verdict) else Verdict(reference)
-    for_in_paper = {i.label for p in ref.parts for i in p.items if i.outcome == "for"}
+    for_in_paper = {i.key for p in ref.parts for i in p.items if i.outcome == "for"}
     counts = {HOLDS: 0, EXCEPTIONS: 0, FAILS: 0, NA: 0}
     labels: dict[str, list[str]] = {k: [] for k in counts}
     flips: dict[str, int] = {}
@@ -102,8 +102,8 @@ def across(claim_: Claim, views: list[View], reference: Verdict | str = HOLDS) -
             first_failure = verdict
         for p in verdict.parts:
             for i in p.items:
-                if i.label in for_in_paper and i.outcome != "for":
-                    flips[i.label] = flips.get(i.label, 0) + 1
+                if i.key in for_in_paper and i.outcome != "for":
+                    flips[i.key] = flips.get(i.key, 0) + 1
     return Across(counts, labels, first_failure, held, ref.status, flips)
 
 
@@ -170,6 +170,19 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
             )
         )
     return out
+
+
+def turned(a: Verdict, b: Verdict) -> list[tuple[str, str, str]]:
+    """Items for in ``a`` and not in ``b``: ``(key, a's numbers, b's numbers)``."""
+    if NA in (a.status, b.status):
+        return []
+    mine = {i.key: i for p in b.parts for i in p.items}
+    return [
+        (i.key, i.detail, mine[i.key].detail)
+        for p in a.parts
+        for i in p.items
+        if i.outcome == "for" and i.key in mine and mine[i.key].outcome != "for"
+    ]
 
 
 def worse(a: str, b: str) -> bool:

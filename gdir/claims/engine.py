@@ -82,6 +82,11 @@ class Item:
     def text(self) -> str:
         return f"{self.label} ({self.detail})" if self.detail else self.label
 
+    @property
+    def key(self) -> str:
+        """The label without the list of who is best (which may differ between views)."""
+        return re.sub(r" \(([^()]|\([^()]*\))*\)$", "", self.label) if "the best other" in self.label else self.label
+
 
 @dataclass(frozen=True)
 class Part:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from gdir.claims import coverage
-from gdir.claims.audit import EVALUATIONS, Across, Audit, audit, clean_cell_ids, worse
+from gdir.claims.audit import EVALUATIONS, Across, Audit, audit, clean_cell_ids, turned, worse
 from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, THRESHOLDS, Verdict
 from gdir.claims.stats import REPS, SEED
 from gdir.claims.views import CLEAN_ROOT, DuplicateRow, ResultsMissing, load, results_folder
@@ -147,6 +147,20 @@ def findings(audits: list[Audit]) -> list[str]:
     lines += [
         f"- {_finding(a, a.clean)} (paper fidelity: {a.paper.status}, clean: {a.clean.status})" for a in quirks
     ] or ["- none"]
+    same = [(a, turned(a.paper, a.clean)) for a in audits if a.clean.status == a.paper.status]
+    same = sorted(((a, t) for a, t in same if t), key=lambda at: -len(at[1]))
+    if same:
+        lines += [
+            "",
+            f"Same grade under clean fidelity, but items turn against the sentence ({len(same)} claims; the "
+            f"{min(len(same), 10)} with the most):",
+            "",
+        ]
+        for a, t in same[:10]:
+            shown = "; ".join(f"{_esc(k)} ({p} -> {c})" for k, p, c in t[:3]) + (
+                f" (+{len(t) - 3} more)" if len(t) > 3 else ""
+            )
+            lines.append(f"- {_anchor(a.claim.id)} ({a.claim.section}, {a.clean.status}): {shown}")
     if clean_better:
         lines += ["", f"Better under clean fidelity ({len(clean_better)}):", ""]
         lines += [
