@@ -194,9 +194,10 @@ def cmd_seed_dependence(args) -> int:
     import os
 
     from gdir import experiments as ex
-    from gdir.results import load_result, result_path
-    from gdir.tables import write_text_atomic
+    from gdir.frame import result_files
+    from gdir.results import load_result, result_path, write_text_atomic
 
+    result_files(args.results)  # a missing or empty folder: main()'s one line, nothing written
     planned = {}  # cell -> "true"/"false": the verdicts a workflow planned the grid from
     if args.planned and os.path.exists(args.planned):
         with open(args.planned, newline="") as fh:

@@ -4,8 +4,36 @@ One loader (:func:`load_frame`) builds the frame from the result JSONs under a r
 every consumer (robustness, claims audit, figures) starts from it.  Long format, one row per
 cell, with ordered categoricals for ``env_base`` and ``agent`` so that sorting follows the
 paper (Tables 8-39: the environment order of :data:`gdir.experiments.AGENT_TABLES`, the agent
-order of :data:`gdir.experiments.AGENT_ROWS`), not the alphabet.  The column contract is
-``/work/coord/FRAME.md`` (the docstring of :data:`COLUMNS` repeats it).
+order of :data:`gdir.experiments.AGENT_ROWS`), not the alphabet.
+
+The column contract (:data:`COLUMNS` gives the dtypes, in this order):
+
+- ``cell_id`` the cell id (its path under the folder); ``root`` the results folder it was read
+  from; ``fidelity`` the result's fidelity (``paper``, ``clean``, ``paper-without:...``).
+- ``env`` the env id as in the cell id (instance suffix included); ``env_base`` the env id
+  without the instance suffix (ordered: paper order, then by registered family and size);
+  ``env_family`` the registered family's name (the paper's: ``unwalled-maze``, ``walled-maze``,
+  ``hanoi``, ``nim``, ``cartpole``, ``mountaincar``); ``size`` and ``repeated`` the family's
+  fields (:attr:`gdir.registry.EnvFamily.fields`: N of a maze, Hanoi or Nim, G of Cart Pole, NA
+  for Mountain Car; the repeated-state/-action variant); ``instance`` 1 for the paper's
+  instance, else S of the instance suffix (``-lS``, ``-sS``).
+- ``agent`` the agent id (ordered as the registry orders agents: paper rows, random-range by R,
+  PPO); ``agent_base`` the agent its spec names as base (``explore-count`` for random-range,
+  the agent without ``-gdir``); ``gdir`` whether it is a GDIR variant; ``random_range`` R of
+  ``explore-count-random-R`` (NA otherwise); ``replay`` hippocampal replay on; ``trial`` k.
+- ``runs`` runs in ``runs_detail`` (a PPO set stops at its first solve); ``solve_count``;
+  ``solve_rate`` = solve_count / runs; ``first_solve_run`` (1-based, NA if unsolved);
+  ``first_solve_run_budget`` the same with an unsolved cell counted as ``runs`` (the paper's
+  rule for PPO averages); ``first_solve_memory`` memory size at the first solve (NA if
+  unsolved or PPO); ``steps_avg``, ``steps_min``, ``steps_max`` over solved runs (NaN if none).
+- ``random_draws`` generator words consumed by all runs (NA if the runs predate the count);
+  ``seed_invariant`` ``random_draws == 0`` (NA likewise).
+- ``cpu_seconds``, ``wall_seconds``, ``code_hash`` from the result's provenance.
+
+Every row is keyed by :data:`KEY` (folder, environment and its instance, agent, replay,
+trial): two results with one key are an error naming both, never averaged or silently picked.
+A missing results folder, or one without a result file, is an error naming it
+(:class:`MissingResults`, a :class:`~gdir.results.ResultError`: one line from the CLI).
 
 :func:`load_runs` is the per-run companion (one row per run of each cell, from
 ``runs_detail``) that the run-by-run figures read.
@@ -22,9 +50,9 @@ import pandas as pd
 from gdir import experiments as ex
 from gdir import registry
 from gdir.envs import split_instance
-from gdir.results import load_result
+from gdir.results import ResultError, load_result
 
-#: Columns of the frame, in order, with their dtypes (FRAME.md).
+#: Columns of the frame, in order, with their dtypes (the module docstring says what each holds).
 COLUMNS: dict[str, str] = {
     "cell_id": "object",
     "root": "object",
@@ -151,11 +179,37 @@ def _float(x) -> float:
     return float("nan") if x is None else float(x)
 
 
+#: The columns that identify a row: no two rows of a frame share them.
+KEY = ("root", "env_base", "instance", "agent", "replay", "trial")
+
+
+class MissingResults(ResultError):
+    """A results folder that is missing or holds no result file (the message names it)."""
+
+
 def result_files(root: str | os.PathLike) -> list[tuple[Path, str]]:
-    """``(path, cell id)`` of every result JSON under ``root``, sorted by cell id."""
+    """``(path, cell id)`` of every result JSON under ``root``, sorted by cell id.
+
+    :class:`MissingResults` when ``root`` is not a folder or holds no ``*.json``.
+    """
     root = Path(root)
+    if not root.is_dir():
+        raise MissingResults(f"results folder {root} is missing")
     files = [(p, p.relative_to(root).with_suffix("").as_posix()) for p in root.glob("**/*.json")]
+    if not files:
+        raise MissingResults(f"results folder {root} holds no result (*.json)")
     return sorted(files, key=lambda pc: pc[1])
+
+
+def _check_keys(df: pd.DataFrame) -> None:
+    """:class:`ResultError` naming the first two rows that share :data:`KEY`."""
+    dup = df[df.duplicated(list(KEY), keep=False)]
+    if len(dup):
+        first = dup.iloc[0]
+        same = dup[(dup[list(KEY)] == first[list(KEY)]).all(axis=1)]
+        a, b = (f"{r['root']}/{r['cell_id']}.json" for _, r in same.iloc[:2].iterrows())
+        key = ", ".join(f"{k}={first[k]}" for k in KEY[1:])
+        raise ResultError(f"{b}: the same row as {a} ({key}); a frame holds one row per cell")
 
 
 def _typed(rows: list[dict]) -> pd.DataFrame:
@@ -180,6 +234,7 @@ def _typed(rows: list[dict]) -> pd.DataFrame:
             df[col] = pd.array([pd.NA if v is pd.NA or v is None else int(v) for v in df[col]], dtype="Int64")
         else:
             df[col] = df[col].astype(dtype)
+    _check_keys(df)
     return df
 
 
@@ -206,6 +261,8 @@ def load_runs(root: str | os.PathLike = "results", cells: Iterable[str] | None =
     """
     root = Path(root)
     pairs = result_files(root) if cells is None else [(root / f"{c}.json", c) for c in cells]
+    if cells is not None and not root.is_dir():
+        raise MissingResults(f"results folder {root} is missing")
     rows = []
     for path, cid in pairs:
         if not path.exists():
@@ -239,7 +296,7 @@ def load_runs(root: str | os.PathLike = "results", cells: Iterable[str] | None =
 
 def write_cells_csv(root: str | os.PathLike, out: str | os.PathLike) -> pd.DataFrame:
     """``paper_tables/cells.csv``: :func:`load_frame` sorted by cell id, repr-exact floats, no index."""
-    from gdir.tables import write_text_atomic
+    from gdir.results import write_text_atomic
 
     df = load_frame(root).sort_values("cell_id", kind="stable")
     write_text_atomic(out, df.to_csv(index=False, lineterminator="\n"))

@@ -537,9 +537,9 @@ def main(args) -> int:
 
     from gdir.check import load_published
     from gdir.frame import load_frame
-    from gdir.tables import write_text_atomic
+    from gdir.results import write_text_atomic
 
-    frame = load_frame(args.results)
+    frame = load_frame(args.results)  # a missing or empty folder: main()'s one line, nothing written
     report = robustness_report(frame, load_published(args.published), args.seeds, args.instances)
     write_text_atomic(args.out_md, render_md(report))
     write_text_atomic(args.out_tex, render_tex(report))

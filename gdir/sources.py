@@ -31,7 +31,9 @@ module code object; it is plumbing, in no cell's module list.
 
 :func:`import_closure` is the static counterpart for derived outputs (claims, robustness,
 frame, figures): every ``gdir`` module reachable from some modules through ``import``
-statements anywhere in their source (functions' lazy imports included), found with :mod:`ast`.
+statements anywhere in their source (functions' lazy imports included) or named by a string
+constant (the registry's ``importlib`` imports of ``"gdir.envs.maze"``), found with :mod:`ast`;
+:func:`package_data` adds the data files of its packages (templates, the claims' sentences).
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ import hashlib
 import importlib
 import importlib.abc
 import importlib.machinery
+import re
 import sys
 from collections.abc import Iterable
 from pathlib import Path
@@ -265,24 +268,47 @@ def check_unchanged(modules: Iterable[str]) -> None:
 # --- the static import graph (derived outputs' code inputs) -----------------------------------
 
 
-def _imports(rel: str, root: Path) -> set[str]:
-    """``gdir`` module names imported anywhere in ``rel`` (function bodies included)."""
+#: A string that names a gdir module, as dynamic imports do (``"gdir.envs.maze"``,
+#: ``"gdir.envs.classic_family:FAMILIES"``, the registry's lazy records).
+_MODULE_STRING = re.compile(r"(gdir(?:\.[A-Za-z_][A-Za-z0-9_]*)+)(?::[A-Za-z_][A-Za-z0-9_.]*)?")
+
+
+def _import_names(nodes, package: str) -> set[str]:
+    found: set[str] = set()
+    for top in nodes:
+        for node in ast.walk(top):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                m = _MODULE_STRING.fullmatch(node.value)
+                if m:
+                    found.add(m.group(1))  # importlib.import_module of a named module
+            elif isinstance(node, ast.Import):
+                found.update(a.name for a in node.names)
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package.split(".")
+                    base = base[: len(base) - node.level + 1]
+                    mod = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    mod = node.module or ""
+                found.add(mod)
+                found.update(f"{mod}.{a.name}" for a in node.names)  # `from gdir import experiments`
+    return {m for m in found if m == PACKAGE or m.startswith(PACKAGE + ".")}
+
+
+def _imports(rel: str, root: Path, functions: tuple[str, ...] | None = None) -> set[str]:
+    """``gdir`` module names imported anywhere in ``rel`` (function bodies included); with
+    ``functions``, only at module level and in those top-level functions' bodies."""
     tree = ast.parse((root / rel).read_bytes(), filename=rel)
     package = module_name(rel) if rel.endswith("__init__.py") else module_name(rel).rpartition(".")[0]
-    found: set[str] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[: len(base) - node.level + 1]
-                mod = ".".join(base + ([node.module] if node.module else []))
-            else:
-                mod = node.module or ""
-            found.add(mod)
-            found.update(f"{mod}.{a.name}" for a in node.names)  # `from gdir import experiments`
-    return {m for m in found if m == PACKAGE or m.startswith(PACKAGE + ".")}
+    if functions is None:
+        return _import_names([tree], package)
+    defs = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
+    nodes = [n for n in tree.body if not isinstance(n, defs)]
+    named = {n.name: n for n in tree.body if isinstance(n, defs)}
+    missing = [f for f in functions if f not in named]
+    if missing:
+        raise ValueError(f"{rel}: no top-level function {', '.join(missing)}")
+    return _import_names(nodes + [named[f] for f in functions], package)
 
 
 def _existing(name: str, root: Path) -> str | None:
@@ -295,10 +321,27 @@ def _existing(name: str, root: Path) -> str | None:
 
 def import_closure(modules: Iterable[str], root: str | Path | None = None) -> tuple[str, ...]:
     """Every ``gdir`` module (repository-relative path, sorted) that importing ``modules``
-    (dotted names) can execute: their imports, transitively, and each one's parent packages."""
+    (dotted names) can execute: their imports, transitively, and each one's parent packages.
+
+    An entry ``module:f,g`` stands for running functions ``f`` and ``g`` of ``module``: its
+    module-level imports and those in the two functions' bodies are followed, not the ones in
+    its other functions (``gdir.cli:main,cmd_frame`` is ``gdir frame``).
+    """
     base = Path(root) if root is not None else ROOT
-    todo = list(modules)
-    seen: set[str] = set()
+    modules = list(modules)
+    todo, seen = [], set()
+    for entry in modules:
+        name, _, functions = entry.partition(":")
+        if not functions:
+            todo.append(name)
+            continue
+        rel = _existing(name, base)
+        if rel is None:
+            raise ValueError(f"no module {name!r} under {base}")
+        parts = name.split(".")
+        todo.extend(".".join(parts[:i]) for i in range(1, len(parts)))  # its parent packages
+        seen.add(rel)
+        todo.extend(_imports(rel, base, tuple(functions.split(","))))
     while todo:
         name = todo.pop()
         parts = name.split(".")
@@ -314,6 +357,29 @@ def import_closure(modules: Iterable[str], root: str | Path | None = None) -> tu
     return tuple(sorted(seen))
 
 
+def package_data(closure: Iterable[str], root: str | Path | None = None) -> tuple[str, ...]:
+    """The data files of the packages in ``closure`` (repository-relative, sorted): every file
+    in a package's folder, or a plain folder below it, that is not Python source or bytecode
+    (``gdir/claims/sentences.tsv``, ``gdir/tables/templates/*.j2``): a module may read them."""
+    base = Path(root) if root is not None else ROOT
+    out: set[str] = set()
+    for rel in closure:
+        if not rel.endswith("/__init__.py"):
+            continue
+        todo = [base / rel.removesuffix("/__init__.py")]
+        while todo:
+            folder = todo.pop()
+            for p in folder.iterdir():
+                if p.is_dir():
+                    if p.name != "__pycache__" and not (p / "__init__.py").exists():
+                        todo.append(p)  # a subpackage's files are its own
+                elif p.suffix not in (".py", ".pyc") and not p.name.startswith("."):
+                    out.add(p.relative_to(base).as_posix())
+    return tuple(sorted(out))
+
+
 def closure_hash(modules: Iterable[str], root: str | Path | None = None) -> str:
-    """The content hash of :func:`import_closure` of ``modules`` (path + NUL + bytes, 16 hex)."""
-    return hash_files(import_closure(modules, root), root)
+    """The content hash of :func:`import_closure` of ``modules`` and its packages' data files
+    (path + NUL + bytes, 16 hex)."""
+    closure = import_closure(modules, root)
+    return hash_files(sorted({*closure, *package_data(closure, root)}), root)

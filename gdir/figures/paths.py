@@ -11,9 +11,10 @@ from __future__ import annotations
 
 from gdir import registry
 from gdir.agents.trajectory import to_list
-from gdir.cell import Cell, code_hash
+from gdir.cell import RUNS, Cell
 from gdir.experiments import PAPER_MAZES, PATH_AGENTS
 from gdir.fidelity import PAPER
+from gdir.sources import compiled_code_hash
 
 __all__ = ["PAPER_MAZES", "PATH_AGENTS", "best_paths", "record_runs", "shortest_path", "walk", "write_paths"]
 
@@ -84,24 +85,25 @@ def shortest_path(env) -> list[int]:
     return path
 
 
-def best_paths(env_id: str, agents=PATH_AGENTS) -> dict:
+def best_paths(env_id: str, agents=PATH_AGENTS, fidelity=PAPER, runs: int = RUNS) -> dict:
     """The path document of a maze: per agent its runs and best solving path, and the BFS path.
 
-    ``agents[a]``: ``cell``, ``code_hash``, ``runs`` (``[solved, steps]`` per run), ``best_run``
-    (1-based, the first run with the fewest steps among solved runs; None if none solved),
-    ``steps`` and ``nodes`` (row * N + column) of that run.  ``bfs``: ``steps``, ``nodes``.
+    ``agents[a]``: ``cell``, ``code_hash`` (of the code that computed the runs), ``runs``
+    (``[solved, steps]`` per run), ``best_run`` (1-based, the first run with the fewest steps
+    among solved runs; None if none solved), ``steps`` and ``nodes`` (row * N + column) of that
+    run.  ``bfs``: ``steps``, ``nodes``.
     """
     from gdir.envs import build_env
 
     env = build_env(env_id)
     doc = {"env": env_id, "n": env.n, "agents": {}}
     for agent in agents:
-        cell = Cell(env_id, agent, True)
-        records, trajectories = record_runs(cell)
+        cell = Cell(env_id, agent, True, runs=runs)
+        records, trajectories = record_runs(cell, fidelity)
         solved = [(r["steps"], i) for i, r in enumerate(records) if r["solved"]]
         entry = {
             "cell": cell.id,
-            "code_hash": code_hash(cell),
+            "code_hash": compiled_code_hash(cell),
             "runs": [[r["solved"], r["steps"]] for r in records],
             "best_run": None,
             "steps": None,
@@ -116,10 +118,10 @@ def best_paths(env_id: str, agents=PATH_AGENTS) -> dict:
     return doc
 
 
-def write_paths(env_id: str, out) -> dict:
-    """Compute :func:`best_paths` and write it as JSON (atomically)."""
+def write_paths(env_id: str, out, fidelity=PAPER, runs: int = RUNS) -> dict:
+    """Compute :func:`best_paths` (of ``fidelity`` and ``runs``) and write it as JSON (atomically)."""
     from gdir.results import write_json_atomic
 
-    doc = best_paths(env_id)
+    doc = best_paths(env_id, fidelity=fidelity, runs=runs)
     write_json_atomic(out, doc)
     return doc

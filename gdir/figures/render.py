@@ -1,8 +1,9 @@
 """Render the figures to files: the registry of figure names used by the Snakemake rules.
 
 ``python -m gdir.figures render NAME --png OUT.png --pdf OUT.pdf`` loads what figure NAME needs
-from ``results/`` (and the path cache, the published tables where it plots them as the paper's
-reference) and writes both files; ``python -m gdir.figures paths ENV --out FILE`` computes the
+from ``--results`` (default ``results/``; the workflow passes the configured fidelity's folder),
+the path cache (``--paths``) and the published tables where it plots them as the paper's
+reference and writes both files; ``python -m gdir.figures paths ENV --out FILE`` computes the
 trajectories of a maze figure.
 """
 
@@ -125,6 +126,8 @@ def main(argv=None) -> int:
     p = sub.add_parser("paths", help="compute the best paths of a maze (the maze figures' cache)")
     p.add_argument("env")
     p.add_argument("--out", required=True)
+    p.add_argument("--fidelity", default="paper", help="paper (default), clean, or paper-without:QUIRK[,QUIRK]")
+    p.add_argument("--runs", type=int, default=None, help="runs per cell (default 100)")
     p = sub.add_parser("table-html", help="a rendered Markdown table as an HTML page (for the report)")
     p.add_argument("md")
     p.add_argument("--out", required=True)
@@ -139,9 +142,11 @@ def main(argv=None) -> int:
         write_table_html(args.md, args.out)
         return 0
     if args.command == "paths":
+        from gdir.fidelity import Fidelity
         from gdir.figures.paths import write_paths
 
-        write_paths(args.env, args.out)
+        runs = {} if args.runs is None else {"runs": args.runs}
+        write_paths(args.env, args.out, Fidelity.parse(args.fidelity), **runs)
         return 0
     import matplotlib
 

@@ -36,17 +36,20 @@ if DEFAULT:
 
     rule claims:
         output:
-            "paper_tables/claims.md",
+            md="paper_tables/claims.md",
+            code=code_record("paper_tables", "claims"),
         input:
             paper=claims_paper_files,
             clean=claims_clean_files,
             published=sorted(Path("paper_tables/published").glob("table_*.csv")),
-            code=sorted(str(p) for p in Path("gdir/claims").glob("*.py")) + ["gdir/claims/sentences.tsv"],
+            code=derived_code_inputs("claims", code_record("paper_tables", "claims"), "paper_tables/claims.md"),
         params:
             clean=CLEAN_RESULTS,
+            code_hash=derived_code_hash("claims"),
         conda:
             "../envs/gdir.yaml"
         log:
             "logs/claims.log",
         shell:
-            "python -m gdir.claims --results results --clean {params.clean} --out {output} > {log} 2>&1 || (cat {log}; exit 1)"
+            "python -m gdir.claims --results results --clean {params.clean} --out {output.md} > {log} 2>&1"
+            " || (cat {log}; exit 1) && printf '%s\\n' {params.code_hash} > {output.code}"

@@ -413,3 +413,92 @@ def shard_runtime(wildcards):
     import math
 
     return max(5, math.ceil(3 * float(shard_info(wildcards).get("seconds", 60)) / 60))
+
+
+# === Derived outputs' code inputs (provenance, issue 16 item 4) =================================
+# (This block is the provenance branch's; the rules above are the cells', the shards' and the planning's.)
+#
+# A derived output (claims.md, robustness.*, seed_dependence.csv, cells.csv, every figure and
+# report page) is stale exactly when the content of a gdir module its command can import has
+# changed.  The modules come from the import graph (gdir.sources.import_closure: every `gdir.`
+# import anywhere in a module's source, functions' lazy imports included, found with ast), with
+# their packages' data files (gdir.sources.package_data: templates, the claims' sentences), and
+# their content hash is the cells' (path + NUL + bytes, sha256, 16 hex).  Each rule writes the
+# hash it was planned with into a code record beside its outputs (<dir>/code-hash/<name>,
+# committed with them); while planning, a rule whose record holds another hash (or none, while
+# its outputs exist) reads a stamp newer than its outputs, so it reruns.  Source files are no
+# inputs: touching or checking out a module changes no hash and plans nothing.
+
+from gdir.sources import hash_files, import_closure, package_data
+
+#: The modules each kind of derived command imports: entry modules followed through the import
+#: graph; `module:f,g` follows only the module level and functions f, g (a `gdir SUBCOMMAND`
+#: runs gdir.cli's main and the subcommand's function, not the other subcommands' imports).
+DERIVED_CODE = {
+    "claims": ("gdir.claims.__main__",),
+    "robustness": ("gdir.cli:main,cmd_robustness",),
+    "seed_dependence": ("gdir.cli:main,cmd_seed_dependence",),
+    "cells_csv": ("gdir.cli:main,cmd_frame",),
+    "figures": ("gdir.figures.__main__",),
+}
+DERIVED_STAMPS = "logs/derived-code-changed"
+_DERIVED = {}
+_DERIVED_STAMPED = {}
+
+
+def derived_modules(kind):
+    """Repository-relative paths of the gdir modules (and data files) a derived command of
+    ``kind`` can import (read)."""
+    if kind not in _DERIVED:
+        closure = import_closure(DERIVED_CODE[kind])
+        _DERIVED[kind] = tuple(sorted({*closure, *package_data(closure)}))
+    return _DERIVED[kind]
+
+
+def derived_code_hash(kind):
+    """Content hash of derived_modules(kind) as they are now (a rule's params.code_hash)."""
+    key = ("hash", kind)
+    if key not in _DERIVED:
+        _DERIVED[key] = hash_files(derived_modules(kind))
+    return _DERIVED[key]
+
+
+def code_record(directory, name):
+    """The code record of a derived output: the hash of the code that wrote it (one line)."""
+    return f"{directory}/code-hash/{name}"
+
+
+# Each derived rule's shell command ends in `&& printf '%s\n' {params.code_hash} > {output.code}`:
+# the record holds the hash the rule was planned with, taken before the command ran, so a module
+# edited meanwhile leaves a record that differs from the code now and the output is re-made:
+# never a new hash on an output of old code.
+
+
+def derived_code_inputs(kind, record, *outputs):
+    """Input function: [] when ``record`` holds derived_code_hash(kind) (or nothing exists yet),
+    else a stamp newer than ``record`` and ``outputs`` (patterns, wildcards filled in)."""
+
+    def inputs(wildcards):
+        values = dict(wildcards.items())
+        paths = [Path(p.format(**values)) for p in (record, *outputs)]
+        current = derived_code_hash(kind)
+        try:
+            recorded = paths[0].read_text().strip()
+        except OSError:
+            recorded = None
+        existing = [p for p in paths if p.exists()]
+        if recorded == current or not existing:
+            return []
+        # One stamp per job, in a folder of its own: Snakemake lists a folder once while it
+        # plans (its inventory), and a file written into an already listed folder reads as missing.
+        stamp = Path(DERIVED_STAMPS) / paths[0] / current
+        if stamp not in _DERIVED_STAMPED:
+            stamp.parent.mkdir(parents=True, exist_ok=True)
+            stamp.write_text(f"{paths[0]} holds another hash than {current}; planned at {time.time_ns()}\n")
+            _DERIVED_STAMPED[stamp] = True
+        newest = max(p.stat().st_mtime for p in existing)
+        if stamp.stat().st_mtime <= newest:
+            os.utime(stamp, (newest + 1, newest + 1))
+        return [str(stamp)]
+
+    return inputs

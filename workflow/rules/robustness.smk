@@ -17,19 +17,22 @@ localrules:
 
 rule seed_dependence:
     output:
-        f"{TABLES}/seed_dependence.csv",
+        csv=f"{TABLES}/seed_dependence.csv",
+        code=code_record(TABLES, "seed_dependence"),
     input:
-        seed_dependence_inputs,
+        cells=seed_dependence_inputs,
+        code=derived_code_inputs("seed_dependence", code_record(TABLES, "seed_dependence"), f"{TABLES}/seed_dependence.csv"),
     params:
         results=results_root,
         planned=PLANNED_VERDICTS,
+        code_hash=derived_code_hash("seed_dependence"),
     conda:
         "../envs/gdir.yaml"
     log:
         f"logs/seed_dependence{TAG}.log",
     shell:
-        "gdir seed-dependence --results {params.results} --out {output} --planned {params.planned} > {log} 2>&1"
-        " || (cat {log}; exit 1)"
+        "gdir seed-dependence --results {params.results} --out {output.csv} --planned {params.planned} > {log} 2>&1"
+        " || (cat {log}; exit 1) && printf '%s\\n' {params.code_hash} > {output.code}"
 
 
 rule robustness:
@@ -37,14 +40,18 @@ rule robustness:
         md=f"{TABLES}/robustness.md",
         tex=f"{TABLES}/robustness.tex",
         json=f"{TABLES}/robustness.json",
+        code=code_record(TABLES, "robustness"),
     input:
         cells=robustness_inputs,
         verdicts=f"{TABLES}/seed_dependence.csv",
-        code="gdir/robustness.py",
+        code=derived_code_inputs(
+            "robustness", code_record(TABLES, "robustness"), *(f"{TABLES}/robustness.{x}" for x in ("md", "tex", "json"))
+        ),
     params:
-        results=RESULTS,
+        results=results_root,
         seeds=config["robustness_seeds"],
         instances=config["robustness_instances"],
+        code_hash=derived_code_hash("robustness"),
     conda:
         "../envs/gdir.yaml"
     log:
@@ -52,3 +59,4 @@ rule robustness:
     shell:
         "gdir robustness --results {params.results} --seeds {params.seeds} --instances {params.instances}"
         " --out-md {output.md} --out-tex {output.tex} --out-json {output.json} > {log} 2>&1 || (cat {log}; exit 1)"
+        " && printf '%s\\n' {params.code_hash} > {output.code}"
