@@ -167,6 +167,40 @@ def test_a_kill_loses_only_the_running_cell_and_a_rerun_computes_the_rest(tmp_pa
     assert _temporaries(root) == []
 
 
+# A run-many killed (SIGKILL, from inside) when it starts its third cell: deterministic.
+_KILLED = """
+import os, signal, sys
+import gdir.compute as compute
+
+real, seen = compute.timed_compute_cell, []
+
+def killed(cell, fidelity):
+    seen.append(cell.id)
+    if len(seen) == 3:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return real(cell, fidelity)
+
+compute.timed_compute_cell = killed
+from gdir.cli import main
+sys.exit(main())
+"""
+
+
+def test_every_cell_finished_before_a_kill_is_written(tmp_path):
+    root = tmp_path / "results"
+    out = subprocess.run(
+        [sys.executable, "-c", _KILLED, "run-many", *FAST, *SLOW[:2], "--results", str(root)],
+        cwd=tmp_path,
+        env=checkout_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == -signal.SIGKILL, out.stderr
+    assert [c for c in FAST + SLOW[:2] if (root / f"{c}.json").exists()] == FAST[:2]
+    assert all(_same_as_committed(root, c) for c in FAST[:2])
+
+
 # A run-many whose gdir.compute.timed_compute_cell raises SourcesChanged for one cell the first
 # time it is computed, as it does when a module's file changed after it was imported.
 _PLANTED = """

@@ -7,8 +7,8 @@
 executor: slurm
 # Cluster jobs queued or running at once.
 jobs: 100
-# CPUs of each group job, which runs this many of its cells at a time (profiles/default sets the
-# same value; without any, a group asks for one CPU per cell and cannot fit a node).
+# CPUs of each group job, which runs this many of its jobs at a time (profiles/default sets the
+# same value; without any, a group asks for one CPU per job and cannot fit a node).
 cores: 2
 latency-wait: 60
 # A failed cluster job is resubmitted once (a node failure, a preemption) before Snakemake gives up.
@@ -23,8 +23,16 @@ default-resources:
   # slurm_account: myproject
   # slurm_partition: short
 set-resources:
-  # Minutes per cell; a group job asks for the sum over the cells it runs one after the other.
-  # Discrete cells take 0.1-6 s, classic control 0.2-3 s, plus 2-7 s of Snakemake start each.
+  # The cells a target needs go in shards (rule shard: one job, one `gdir run-many`, many cells;
+  # README "Regenerating"), one CPU each; a shard asks for three times its estimated CPU time
+  # (at least 5 minutes: workflow/rules/common.smk shard_runtime).  Its size is the workflow's
+  # `shard_seconds` (workflow/config.yaml, 120: about 30 shards for the paper's grid, 100 for the
+  # robustness grid); a job pays the Snakemake starts of the plugin once (seconds), so larger
+  # shards (`--config shard_seconds=600`) mean fewer jobs, smaller ones more parallel jobs.
+  shard:
+    mem_mb: 1000
+  # A result file named as a target (rule cell): minutes per cell; a group job asks for the sum
+  # over the cells it runs one after the other; each pays the plugin's Snakemake starts.
   cell:
     runtime: 1
     mem_mb: 1000
@@ -32,8 +40,9 @@ set-resources:
   ppo_set:
     runtime: 60
     mem_mb: 2000
-# Job packing: one cluster job runs up to 100 cells (about ten minutes), the 39 tables go in one
-# job, the gate is one job.  PPO sets are not grouped.
+# Job packing: result files named as targets go up to 100 per group job, the 39 tables in one
+# job, the gate is one job.  Shards and PPO sets are not grouped (each is a job of its own);
+# the robustness verdicts and report render where Snakemake runs (localrules, seconds).
 groups:
   cell: cells
   table: tables
