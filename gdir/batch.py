@@ -83,9 +83,9 @@ def stale_reason(path: Path, cell, fidelity) -> str | None:
     if doc["cell"] != cell_record(cell):
         return f"another cell record ({doc['cell']})"
     # PPO has no quirks: its sets record fidelity "paper" whatever was asked.
-    from gdir import registry
+    from gdir import protocols
 
-    if registry.agent_family(cell.family).quirks and doc["fidelity"] != fidelity.name:
+    if protocols.has_quirks(cell.family) and doc["fidelity"] != fidelity.name:
         return f"fidelity {doc['fidelity']!r}, not {fidelity.name!r}"
     recorded, current = doc["provenance"].get("code_hash"), code_hash(cell)
     if recorded != current:

@@ -12,14 +12,21 @@ from dataclasses import dataclass
 from gdir import registry
 from gdir.envs import EnvIdError
 
+#: ``TABULAR_AGENTS``, ``GO_EXPLORE_AGENTS``, ``PPO_AGENTS``: the registered agents of each
+#: family in the paper's order, and ``AGENT_PATTERNS`` all of them (a parametrised agent as its
+#: pattern), read from the registry when first asked for (:func:`__getattr__`): importing this
+#: module imports no agent module, so that a cell imports only its own family's.
+_AGENT_LISTS = {
+    "TABULAR_AGENTS": lambda: registry.agent_names("tabular"),
+    "GO_EXPLORE_AGENTS": lambda: registry.agent_names("go-explore"),
+    "PPO_AGENTS": lambda: registry.agent_names("ppo"),
+    "AGENT_PATTERNS": lambda: registry.agent_names(parametrised=True),
+}
+
 
 def __getattr__(name: str):
-    # TABULAR_AGENTS, GO_EXPLORE_AGENTS, PPO_AGENTS, AGENT_PATTERNS: the paper's agents by
-    # family, kept in the grid (gdir.experiments) and re-exported here for older imports.
-    if name in ("TABULAR_AGENTS", "GO_EXPLORE_AGENTS", "PPO_AGENTS", "AGENT_PATTERNS"):
-        from gdir import experiments
-
-        return getattr(experiments, name)
+    if name in _AGENT_LISTS:
+        return _AGENT_LISTS[name]()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -233,6 +233,9 @@ def cmd_robustness(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from gdir import sources
+
+    sources.watch_plugins()  # a plugin environment's cells hash the bytes of its modules that ran
     parser = _Parser(prog="gdir", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 

@@ -29,12 +29,12 @@ RESTARTS_ENV = "GDIR_SOURCES_RESTARTS"
 
 def compute_cell(cell: Cell, fidelity: Fidelity = PAPER) -> dict:
     """The result document of ``cell`` without provenance: its agent family's own protocol
-    (:attr:`gdir.registry.AgentFamily.compute`, PPO), else Algorithm 4."""
-    from gdir import registry
+    (:mod:`gdir.protocols`, PPO), else Algorithm 4."""
+    from gdir import protocols, registry
 
-    family = registry.agent_family(cell.family)
-    if family.compute is not None:
-        return registry.resolve(family.compute)(cell)
+    own = protocols.protocol(cell.family)
+    if own is not None:
+        return registry.resolve(own.compute)(cell)
     from gdir.evaluate import run_cell
 
     return run_cell(cell, fidelity)

@@ -265,12 +265,6 @@ class AgentFamily:
     """Whether the cells' code hash covers the module that declares the env family (its parse and
     build).  False for PPO: those sets hash only the PPO protocol, the environment and the
     summary, so that hours of CPU are not thrown away for an edit that cannot change them."""
-    compute: Callable[[Any], dict] | str | None = None
-    """``cell -> result document`` for a protocol of its own (PPO, Tables 36 and 39); None: the
-    cells run Algorithm 4 (:func:`gdir.evaluate.run_cell`) with their agents' ``make``."""
-    quirks: bool = True
-    """Whether the fidelity (the paper's quirks, :mod:`gdir.fidelity`) applies to the protocol; a
-    protocol without quirks records fidelity ``paper`` whatever is asked."""
     order: int = 0
     source: str = ""
 
@@ -387,10 +381,6 @@ def _load_plugin(ep) -> None:
     _LOADED_PLUGINS.add(ep.name)
     before, _STATE["loading"] = _STATE["loading"], f"plugin {ep.name} ({ep.value})"
     try:
-        from gdir import sources
-
-        # Record the bytes of the plugin's modules as they are imported: its cells' code hash.
-        sources.watch(ep.value.partition(":")[0].strip())
         obj = ep.load()
         if callable(obj):
             obj()
@@ -593,7 +583,7 @@ def _unknown_env(env_id: str) -> str:
     suffixes = ", ".join(f"-{f.instance.letter}S ({f.name})" for f in fams if f.instance)
     return (
         f"unknown env {env_id!r}; {hint}valid: {', '.join(f.full_pattern for f in fams)} "
-        f"(numbers without leading zeros; instance suffixes {suffixes}, S >= 2)"
+        f"(N, G, K integers without leading zeros; instance suffixes {suffixes}, S >= 2)"
     )
 
 

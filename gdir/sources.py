@@ -122,6 +122,17 @@ def watch(package: str) -> None:
                 _unknown[rel] = "imported before the recording hook watched its package"
 
 
+def watch_plugins(group: str = "gdir.envs") -> None:
+    """:func:`watch` the package of every entry point of ``group`` (the environment plugins), so
+    that a plugin's modules are recorded when the registry first imports them.  Called by the
+    command line before it parses a cell id; the registry itself stays out of it (it is part of
+    every cell's code hash)."""
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=group):
+        watch(ep.value.partition(":")[0].strip())
+
+
 class _Finder(importlib.abc.MetaPathFinder):
     """Finds ``gdir.*`` modules (and those of watched packages) as Python's path finder would,
     loaded by :class:`_RecordingLoader`."""

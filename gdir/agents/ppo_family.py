@@ -8,6 +8,7 @@ which environments PPO applies to.
 
 from __future__ import annotations
 
+from gdir.protocols import Protocol, register_protocol
 from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
 register_agent_family(
@@ -17,11 +18,11 @@ register_agent_family(
         modules=("gdir/agents/ppo.py",),
         common=("gdir/summary.py",),
         grammar=False,
-        compute="gdir.agents.ppo:run_ppo_cell",
-        quirks=False,
         order=3,
     )
 )
+# Tables 36 and 39: PPO under the first-solve protocol, not Algorithm 4; it has no quirks.
+register_protocol(Protocol("ppo", "gdir.agents.ppo:run_ppo_cell", quirks=False))
 register_agent(
     AgentSpec(
         "ppo-discrete",
