@@ -198,6 +198,22 @@ def test_a_result_file_is_a_job_of_its_own(grid_project):
     assert shards == {} and cells == [cid]
 
 
+def test_result_files_of_other_code_are_each_a_job(grid_project):
+    """Two result files named as targets, made by other code of two different hashes: both
+    planned (each reads a code stamp written while planning; the second must not look missing)."""
+    cids = ["hanoi-3/random/no-replay/trial-0", "hanoi-3/go-explore/replay/trial-0"]
+    saved = {c: (grid_project / "results" / f"{c}.json").read_text() for c in cids}
+    try:
+        for c, text in saved.items():
+            recorded = re.search(r'"code_hash": "([0-9a-f]{16})"', text).group(1)
+            (grid_project / "results" / f"{c}.json").write_text(text.replace(recorded, "0" * 16))
+        shards, cells = planned(grid_project, _snakemake(grid_project, "-n", *(f"results/{c}.json" for c in cids)))
+    finally:
+        for c, text in saved.items():
+            (grid_project / "results" / f"{c}.json").write_text(text)
+    assert shards == {} and sorted(cells) == sorted(cids)
+
+
 def test_a_shard_computes_its_cells_and_a_rerun_plans_nothing(tmp_path):
     nim = [c for c in ex.table_cells(27)]
     cwd = _project(tmp_path, [c.id for c in ex.table_cells(25)])

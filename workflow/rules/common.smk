@@ -75,9 +75,11 @@ _STAMPED = {}
 
 
 def code_stamp(current, stale_result):
-    """logs/code-changed/<hash>: written once per Snakemake process (new content), and newer
-    than every stale result that reads it (even one with a time in the future)."""
-    stamp = Path(CODE_STAMPS) / current
+    """logs/code-changed/<hash>/stamp: written once per Snakemake process (new content), and
+    newer than every stale result that reads it (even one with a time in the future).  A folder
+    per hash: Snakemake lists a folder once while it plans, and a file written later into a
+    listed folder reads as missing (two stale cells of different code, one plan)."""
+    stamp = Path(CODE_STAMPS) / current / "stamp"
     if current not in _STAMPED:
         stamp.parent.mkdir(parents=True, exist_ok=True)
         # Unique content: Snakemake also compares checksums of small inputs it has seen before.
