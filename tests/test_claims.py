@@ -16,7 +16,7 @@ from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS
 from gdir.claims.views import make_row, to_frame
 
 PUB = cl.published_frame()
-PAPER = REPO.parent / "shared" / "paper" / "gdir-paper.txt"
+from gdir.claims.paper import PAPER  # noqa: E402  (GDIR_PAPER, else beside the checkout)
 
 
 def paper_text() -> str:

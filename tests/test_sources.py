@@ -330,6 +330,7 @@ PLUMBING = {
     "gdir/results.py": "the atomic writer and the result schema's validation",
     "gdir/sources.py": "the import hook and the code hash",
     "gdir/experiments.py": "the paper's grid (the CLI parses the cell id through it)",
+    "gdir/protocols.py": "dispatch to an agent family's own protocol (PPO), like compute.py",
 }
 #: PPO sets keep their code hash (summary.py, classic.py, ppo.py: 1.7 CPU-hours of results), so
 #: what ppo.py imports beyond them stays outside its hash: build_env (gdir.envs) and

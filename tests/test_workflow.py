@@ -136,7 +136,7 @@ def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
     expected = {c.id for c in ex.discrete_cells() + ex.continuous_cells() if c.family == "go-explore"}
     assert len(expected) == 200  # 6 variants x 25 tables' environments, 50 random-range trials
     assert _planned_cells(out, project) == expected
-    assert _counts(out).get("cell", 0) == 0 and 0 < _counts(out)["shard"] <= 40  # in shards, not 200 jobs
+    assert _counts(out).get("cell", 0) == 0 and 0 < _counts(out)["shard"] <= 50  # in shards, not 200 jobs (their number follows the recorded costs)
     # Restored content: up to date again, whatever the file's time.
     assert _cell_jobs(_planned(project, "all")) == 0
 

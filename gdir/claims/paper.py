@@ -14,13 +14,15 @@ its counts from the declared claims and the list of sentences that cannot be che
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 #: The paper's text, beside the checkout.
-PAPER = Path(__file__).resolve().parents[3] / "shared" / "paper" / "gdir-paper.txt"
+#: The paper's text: ``GDIR_PAPER`` if set (CI in another folder), else beside the checkout.
+PAPER = Path(os.environ.get("GDIR_PAPER") or Path(__file__).resolve().parents[3] / "shared" / "paper" / "gdir-paper.txt")
 
 #: Section headings of the OCR, in order, with the label the audit uses; None: not audited.
 HEADINGS: tuple[tuple[str, str | None], ...] = (
