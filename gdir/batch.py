@@ -28,7 +28,6 @@ summary line on stderr.
 from __future__ import annotations
 
 import json
-import os
 import signal
 import sys
 import time
@@ -186,19 +185,8 @@ def run_many(args, argv: list[str]) -> int:
         print(f"gdir: error: run-many: {len(failed)} cell(s) failed: {', '.join(failed[:5])}", file=sys.stderr)
         return 1
     if args.done:
-        _write_text_atomic(Path(args.done), "".join(f"{c.id}\n" for c in cells))
+        from gdir.results import write_text_atomic
+
+        write_text_atomic(Path(args.done), "".join(f"{c.id}\n" for c in cells))
     return 0
 
-
-def _write_text_atomic(path: Path, text: str) -> None:
-    import tempfile
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -37,15 +37,15 @@ class ResultError(ValueError):
     """A result file that is corrupt, of another schema, of another cell, or inconsistent."""
 
 
-def write_text_atomic(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file beside it, flushed to disk, then a rename:
-    an interrupted write never leaves a half file under the final name.  The one atomic writer
-    (results, tables, the frame, the reports)."""
+def write_text_atomic(path: str | os.PathLike, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` via a temporary file beside it, flushed to disk, then
+    a rename: an interrupted write never leaves a half file under the final name.  The one atomic
+    writer (results, tables, the frame, the reports, the figures, run-many's done lists)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w") as fh:
+        with os.fdopen(fd, "wb" if isinstance(text, bytes) else "w") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())

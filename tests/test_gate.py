@@ -479,8 +479,11 @@ def test_write_text_atomic(tmp_path, monkeypatch):
     render_mod.write_text_atomic(path, "one\n")
     assert path.read_text() == "one\n" and os.listdir(path.parent) == ["table_99.md"]
     with pytest.raises(TypeError):
-        render_mod.write_text_atomic(path, b"bytes")  # fails while writing
+        render_mod.write_text_atomic(path, 12345)  # fails while writing
     assert path.read_text() == "one\n" and os.listdir(path.parent) == ["table_99.md"]
+    render_mod.write_text_atomic(path.with_suffix(".png"), b"\x89PNG\r\n")  # bytes: the figures
+    assert path.with_suffix(".png").read_bytes() == b"\x89PNG\r\n"
+    path.with_suffix(".png").unlink()
     seen = []
     real = os.replace
     monkeypatch.setattr(render_mod.os, "replace", lambda s, d: (seen.append(Path(s)), real(s, d)))
@@ -488,6 +491,35 @@ def test_write_text_atomic(tmp_path, monkeypatch):
     assert path.read_text() == "two\n"
     ((tmp,),) = [seen]
     assert tmp.parent == path.parent and tmp.name.startswith(".table_99.md.") and tmp.name.endswith(".tmp")
+
+
+def test_a_figure_is_written_whole_or_not_at_all(tmp_path):
+    """gdir.figures.render.save draws into memory and writes through the one atomic writer: a
+    failure while drawing leaves the previous file, and no temporary beside it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from gdir.figures.render import save
+
+    fig = Figure()
+    fig.add_subplot().plot([0, 1], [1, 0])
+    png, pdf = tmp_path / "f.png", tmp_path / "f.pdf"
+    save(fig, png=str(png), pdf=str(pdf))
+    before = png.read_bytes(), pdf.read_bytes()
+    assert before[0][:8] == b"\x89PNG\r\n\x1a\n" and before[1][:5] == b"%PDF-"
+    real = fig.savefig
+
+    def half_then_fail(target, **kw):
+        real(target, **kw)
+        target.truncate(10)
+        raise RuntimeError("interrupted")
+
+    fig.savefig = half_then_fail
+    with pytest.raises(RuntimeError):
+        save(fig, png=str(png))
+    assert png.read_bytes() == before[0] and sorted(os.listdir(tmp_path)) == ["f.pdf", "f.png"]
 
 
 # --- gdir check in-process: classes of odd published cells, exit codes, printed lines ------------

@@ -9,9 +9,11 @@ trajectories of a maze figure.
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 from gdir import experiments as ex
+from gdir.results import write_text_atomic
 
 PATHS_DIR = "paper_figures/data/paths"
 PUBLISHED = "paper_tables/published"
@@ -108,8 +110,9 @@ def save(fig, png: str | None = None, pdf: str | None = None, dpi: int = 110) ->
         (pdf, {"Creator": "gdir", "Producer": "gdir", "CreationDate": None}),
     ):
         if path:
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-            fig.savefig(path, dpi=dpi, metadata=meta)
+            buf = io.BytesIO()
+            fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", dpi=dpi, metadata=meta)
+            write_text_atomic(path, buf.getvalue())
 
 
 def main(argv=None) -> int:
