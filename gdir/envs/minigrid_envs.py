@@ -202,7 +202,7 @@ def register() -> None:
     """Register the MiniGrid families (the entry point ``minigrid``)."""
     from gdir.registry import EnvFamily, InstanceSuffix, register_env
 
-    layout = InstanceSuffix("l", "the layout: walls, doors, key, start and goal of MiniGrid's reset(seed=S)")
+    layout = InstanceSuffix("l", "the layout and start: MiniGrid's reset(seed=S) (the plain id: seed 1)")
     common = dict(kind="discrete", gdir=_GDIR, modules=_MODULES, instance=layout)
     register_env(
         EnvFamily(
