@@ -455,3 +455,33 @@ def test_a_cell_runs_through_gdir_run(cid, entry_point_site, tmp_path):
     assert doc["provenance"]["code_hash"] == code_hash(cell)
     own = registry.lookup_env(cell.env)[0].modules
     assert set(own) <= set(cell_modules(cell))
+
+
+def test_the_workflow_with_the_new_envs_plans_no_paper_cell(entry_point_site, tmp_path):
+    """``snakemake -n all`` with the new envs in ``extra_envs`` plans exactly the paper cells it
+    plans without them (none, once results are current): their registration touches no paper
+    cell's code hash (as ``tests/test_registry_plugin.py`` shows for a user's package)."""
+    from test_workflow import SNAKEMAKE, _copy_project, _planned_cells, _results_complete
+
+    if not Path(SNAKEMAKE).exists() or not _results_complete():
+        pytest.skip("snakemake or a committed result of every cell is missing")
+    (tmp_path / "project").mkdir()
+    project = _copy_project(tmp_path / "project")
+
+    def planned(extra: list[str]) -> set[str]:
+        env = {
+            "PYTHONPATH": f"{project}:{entry_point_site}",
+            "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin",
+        }
+        env["HOME"] = str(project)
+        args = [SNAKEMAKE, "-n", "all"] + (["--config", f"extra_envs=[{','.join(extra)}]"] if extra else [])
+        out = subprocess.run(args, cwd=project, capture_output=True, text=True, env=env, timeout=900)
+        assert out.returncode == 0, out.stdout + out.stderr
+        return _planned_cells(out.stdout + out.stderr, project)
+
+    new = tuple(ENTRY_POINTS)
+    without = planned([])
+    assert {
+        c for c in planned(["minigrid-doorkey-8x8", "frozenlake-8x8", "acrobot"]) if not c.startswith(new)
+    } == without
+    assert not any(c.startswith(new) for c in without)
