@@ -7,6 +7,7 @@
 #   snakemake -j2 all --config compute_ppo=true  # also compute PPO sets not yet in results/
 #   snakemake -j2 figures                      # every figure under paper_figures/ (from cache)
 #   snakemake --report paper_report.html figures  # the browsable report: every figure and table
+#   snakemake -j2 beyond --config 'extra_envs=[walled-maze-30]'  # the paper's agents on other environments
 
 from snakemake.utils import min_version, validate
 
@@ -33,6 +34,7 @@ include: "workflow/rules/claims.smk"
 include: "workflow/rules/robustness.smk"
 include: "workflow/rules/figures_common.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/beyond.smk"
 
 
 report: "workflow/report/workflow.rst"

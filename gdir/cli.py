@@ -1,5 +1,5 @@
 """Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``,
-``gdir frame``, ``gdir envs`` and ``gdir agents`` (what the registry knows).
+``gdir frame``, ``gdir robustness``, ``gdir beyond``, ``gdir envs`` and ``gdir agents`` (what the registry knows).
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
@@ -232,6 +232,18 @@ def cmd_robustness(args) -> int:
     return robustness_main(args)
 
 
+def cmd_beyond(args) -> int:
+    """The paper's agents on the extra environments: beyond.md, .tex and the figure (gdir/beyond.py)."""
+    from gdir.beyond import BeyondError
+    from gdir.beyond import main as beyond_main
+    from gdir.experiments import CellError
+
+    try:
+        return beyond_main(args)
+    except (BeyondError, CellError) as exc:
+        return _fail(str(exc))
+
+
 def main(argv: list[str] | None = None) -> int:
     from gdir import sources
 
@@ -327,6 +339,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out-tex", default="paper_tables/robustness.tex")
     p.add_argument("--out-json", default="paper_tables/robustness.json")
     p.set_defaults(func=cmd_robustness)
+
+    p = sub.add_parser("beyond", help="the paper's agents on environments beyond it: tables and figure (rliable)")
+    p.add_argument("--env", action="append", default=[], help="an extra env id (repeat); none: an empty report")
+    p.add_argument("--results", default="results")
+    p.add_argument("--seeds", type=int, default=20, help="trials 1..SEEDS")
+    p.add_argument("--instances", type=int, default=20, help="instances 2..INSTANCES+1")
+    p.add_argument("--out-md", default="paper_tables/beyond.md")
+    p.add_argument("--out-tex", default="paper_tables/beyond.tex")
+    p.add_argument("--png", help="write the figure here (PNG)")
+    p.add_argument("--pdf", help="write the figure here (PDF)")
+    p.set_defaults(func=cmd_beyond)
 
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
     p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")

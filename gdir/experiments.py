@@ -420,3 +420,15 @@ def robustness_cells(
     cells = [c for b in base if seed_dependent(b) for c in seed_cells(b, seeds)]
     cells += [c for b in base for c in instance_cells(b, instances)]
     return _unique(cells)
+
+
+def beyond_cells(
+    envs, seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES
+) -> list[Cell]:
+    """The beyond grid's variation of :func:`beyond_base_cells` (not the base cells): the seeds of
+    the base cells for which ``seed_dependent(cell)`` holds, then the instance cells, as
+    :func:`robustness_cells` varies the paper's."""
+    base = beyond_base_cells(envs)
+    cells = [c for b in base if seed_dependent(b) for c in seed_cells(b, seeds)]
+    cells += [c for b in base for c in instance_cells(b, instances)]
+    return _unique(cells)

@@ -73,3 +73,35 @@ def with_provenance(doc: dict) -> dict:
     from gdir.experiments import parse_cell
 
     return {**doc, "provenance": {"code_hash": code_hash(parse_cell(doc["cell"]["id"]))}}
+
+
+#: Agents whose synthetic runs draw random numbers (seed-dependent): the others are seed-invariant.
+DRAWING = ("random", "td-train", "q-train", "go-explore", "go-explore-gdir")
+
+
+def write_cells(root: Path, cells, runs: int = 20, current: bool = True) -> list[str]:
+    """A valid result of each cell under ``root``, its numbers drawn from its id (crc32): first
+    solve run, solve count, min steps vary by cell, about one cell in seven unsolved; runs of an
+    agent in :data:`DRAWING` record random draws.  ``current``: the provenance records the
+    cell's code hash (a planner sees the result as up to date)."""
+    import zlib
+
+    from gdir.cell import code_hash
+
+    out = []
+    for cell in cells:
+        h = zlib.crc32(cell.id.encode())
+        first = None if h % 7 == 0 else 1 + h % (runs - 2)
+        solves = 0 if first is None else 1 + (h >> 3) % (runs - first + 1)
+        mn = 60 + (h >> 6) % 40
+        records = runs_for(solves, first, 5 if first else None, mn + 10, mn, mn + 30, runs)
+        for r in records:
+            r["draws"] = 7 if cell.agent in DRAWING else 0
+        doc = result_doc(cell, records)
+        if current:
+            doc["provenance"] = {"code_hash": code_hash(cell)}
+        path = Path(root) / f"{cell.id}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(doc))
+        out.append(cell.id)
+    return out

@@ -109,6 +109,7 @@ ENTRIES = {
     "seed_dependence": ["gdir.cli:main,cmd_seed_dependence"],
     "cells_csv": ["gdir.cli:main,cmd_frame"],
     "figures": ["gdir.figures.__main__"],
+    "beyond": ["gdir.cli:main,cmd_beyond"],
 }
 
 
@@ -181,6 +182,23 @@ def test_each_derived_command_imports_only_what_its_code_input_hashes(project):
         ["seed_dependence", "gdir", "seed-dependence", "--results", "results", "--out", "probe/sd.csv"],
         ["cells_csv", "gdir", "frame", "--results", "results", "--out", "probe/cells.csv"],
         ["figures", "gdir.figures", "render", "robustness", "--results", "results", "--png", "probe/r.png"],
+        [
+            "beyond",
+            "gdir",
+            "beyond",
+            "--env",
+            "walled-maze-10",
+            "--seeds",
+            "0",
+            "--results",
+            "results",
+            "--out-md",
+            "probe/b.md",
+            "--out-tex",
+            "probe/b.tex",
+            "--png",
+            "probe/b.png",
+        ],
         ["figures", "gdir.figures", "paths", "walled-maze-10", "--out", "probe/p.json"],
         ["figures", "gdir.figures", "table-html", str(ROOT / "paper_tables/table_08.md"), "--out", "probe/t.html"],
     ]

@@ -1,4 +1,4 @@
-"""The frame, the robustness report and the seed-dependence verdicts: a missing or empty results
+"""The frame, the robustness and beyond reports and the seed-dependence verdicts: a missing or empty results
 folder is a one-line error naming it and nothing is written; every frame row is keyed by trial
 and instance (two results with one key are an error, never averaged or picked); every output is
 written through the one atomic writer, gdir.results.write_text_atomic (fsync, then rename)."""
@@ -25,6 +25,7 @@ OUTPUTS = {
     "robustness": ["--out-md", "r.md", "--out-tex", "r.tex", "--out-json", "r.json"],
     "frame": ["--out", "cells.csv"],
     "seed-dependence": ["--out", "sd.csv"],
+    "beyond": ["--env", "walled-maze-30", "--out-md", "b.md", "--out-tex", "b.tex", "--png", "b.png"],
 }
 
 

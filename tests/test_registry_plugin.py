@@ -202,3 +202,38 @@ def test_a_registration_plans_no_paper_cell(site, tmp_path):
     without = planned(False)
     assert planned(True) == without
     assert not any(c.startswith("corridor") for c in without)
+
+
+def test_plugin_cells_through_gdir_beyond(site, results, tmp_path):
+    """`gdir beyond --env corridor-10`: the grid's missing cells (seeds of the cells whose trial 0
+    drew random numbers) computed by run-many, then the report and figure, the BFS optimum of the
+    corridor included; with a cell removed, one line naming it."""
+    root = tmp_path / "results"
+    shutil.copytree(results, root)
+    code = f"""
+import json
+from gdir import experiments as ex
+from gdir.frame import load_frame
+f = load_frame({str(root)!r})
+dependent = set(f.loc[~f["seed_invariant"].astype(bool), "cell_id"])
+grid = ex.beyond_base_cells([{ENV!r}]) + ex.beyond_cells([{ENV!r}], lambda c: c.id in dependent, {SEEDS}, {INSTANCES})
+print("\\n".join(c.id for c in grid))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(site), timeout=300)
+    assert out.returncode == 0, out.stderr
+    (tmp_path / "grid.txt").write_text(out.stdout)
+    ran = _gdir(site, "run-many", "--from", str(tmp_path / "grid.txt"), "--results", str(root), cwd=tmp_path)
+    assert ran.returncode == 0, ran.stdout + ran.stderr
+    args = ["beyond", "--env", ENV, "--results", str(root), "--seeds", str(SEEDS), "--instances", str(INSTANCES)]
+    args += ["--out-md", "b.md", "--out-tex", "b.tex", "--png", "b.png"]
+    got = _gdir(site, *args, cwd=tmp_path)
+    assert got.returncode == 0, got.stderr
+    md = (tmp_path / "b.md").read_text()
+    assert f"## Corridor 10 (`{ENV}`)" in md and "BFS optimum 9 steps" in md
+    assert f"discrete; BFS optimum 9 steps; {INSTANCES} other instances (2-{INSTANCES + 1})." in md
+    assert "| Explore-Count GDIR | 1 | 9 / 9 |" in md  # GDIR walks the corridor straight from run 1
+    assert "| Explore-Count GDIR over Explore-Count |" in md and (tmp_path / "b.png").stat().st_size > 0
+    (root / f"{ENV}-s2/random/no-replay/trial-0.json").unlink()
+    gone = _gdir(site, *args, cwd=tmp_path)
+    assert gone.returncode == 2 and len(gone.stderr.splitlines()) == 1
+    assert f"(first: {ENV}-s2/random/no-replay/trial-0)" in gone.stderr

@@ -246,6 +246,62 @@ def robustness_inputs(wildcards):
     return cell_inputs(ex.robustness_base_cells() + robustness_grid())
 
 
+# --- environments beyond the paper (workflow/rules/beyond.smk) ---
+
+#: Verdicts the beyond grid was planned from (for reading; `gdir beyond` fails when a cell of
+#: the grid is missing, a seed of a cell planned seed-invariant included).
+BEYOND_VERDICTS = f"logs/beyond/planned-seed-dependence{TAG}.csv"
+
+
+def beyond_base_cells():
+    """Trial 0 of every agent row of the paper on each extra env id (config extra_envs)."""
+    return ex.beyond_base_cells(EXTRA_ENVS)
+
+
+def seed_dependent_beyond_cells():
+    """The beyond grid's base cells whose trial 0 draws random numbers, from the results present
+    at planning time, as seed_dependent_base_cells plans the robustness grid's: a missing,
+    unreadable or stale result gives its verdict or counts as seed-dependent."""
+    if "beyond" not in _VERDICTS:
+        dependent, lines = set(), ["cell,seed_invariant"]
+        for cell in beyond_base_cells():
+            try:
+                invariant = ex.seed_invariant(json.loads(Path(result_file(cell)).read_bytes()))
+            except (OSError, ValueError, KeyError, TypeError):
+                invariant = False
+            if not invariant:
+                dependent.add(cell.id)
+            lines.append(f"{cell.id},{'true' if invariant else 'false'}")
+        _write_if_changed(Path(BEYOND_VERDICTS), "\n".join(lines) + "\n")
+        _VERDICTS["beyond"] = frozenset(dependent)
+    return _VERDICTS["beyond"]
+
+
+def beyond_grid():
+    """The beyond grid's seeds and instances (not its base cells)."""
+    dependent = seed_dependent_beyond_cells()
+    return ex.beyond_cells(
+        EXTRA_ENVS, lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"]
+    )
+
+
+def beyond_inputs(wildcards):
+    """Every cell `gdir beyond` reads, missing ones through shards (none without extra envs)."""
+    return cell_inputs(beyond_base_cells() + beyond_grid()) if EXTRA_ENVS else []
+
+
+def beyond_files():
+    """The beyond rule's outputs: paper_tables*/beyond.{md,tex}, paper_figures*/beyond.{png,pdf}
+    (FIGURES: figures_common.smk)."""
+    return [f"{TABLES}/beyond.md", f"{TABLES}/beyond.tex", f"{FIGURES}/beyond.png", f"{FIGURES}/beyond.pdf"]
+
+
+def beyond_report_files():
+    """What rule figures (the Snakemake report) adds with extra envs: the beyond outputs and the
+    page of beyond.md; nothing without (the paper's report is unchanged)."""
+    return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if EXTRA_ENVS else []
+
+
 # --- shards: many cells in one job (gdir/shards.py; rule shard in workflow/rules/cells.smk) ---
 
 #: logs/shards/<name>/: a shard's cells file (written while planning), its marker `done` (the
@@ -334,6 +390,8 @@ def planner(root):
             readers = {f"table-{n:02d}": {c.id for c in ex.table_cells(n) if c.family != "ppo"} for n in range(1, 40)}
             base = {c.id for c in ex.robustness_base_cells()}
             lazy = {"robustness": (lambda: {c.id for c in robustness_grid()}, base)}
+            if EXTRA_ENVS:  # the beyond grid: its trial-0 cells are the part that may meet the tables'
+                lazy["beyond"] = (lambda: {c.id for c in beyond_grid()}, {c.id for c in beyond_base_cells()})
         elif root == CLEAN_RESULTS:
             from gdir.claims import clean_cell_ids
 
@@ -442,6 +500,7 @@ DERIVED_CODE = {
     "seed_dependence": ("gdir.cli:main,cmd_seed_dependence",),
     "cells_csv": ("gdir.cli:main,cmd_frame",),
     "figures": ("gdir.figures.__main__",),
+    "beyond": ("gdir.cli:main,cmd_beyond",),
 }
 DERIVED_STAMPS = "logs/derived-code-changed"
 _DERIVED = {}

@@ -14,6 +14,8 @@ rule figures:
         figure_files(),
         table_html_files(),
         [f"{FIGURES}/pages/{page}.html" for page in ("claims", "robustness")],
+        # with config extra_envs: the beyond table, figure and page (workflow/rules/beyond.smk)
+        beyond_report_files(),
 
 
 rule size_cells:
@@ -151,7 +153,7 @@ _code, _record = figure_code("page_{page}.html", f"{FIGURES}/pages/{{page}}.html
 
 
 rule page_html:
-    # The claims audit and the robustness report as pages of the report.
+    # The claims audit, the robustness report and the beyond report as pages of the report.
     output:
         html=report(f"{FIGURES}/pages/{{page}}.html", caption="../report/page.rst", category="audit"),
         code=_record,
@@ -161,7 +163,7 @@ rule page_html:
     params:
         code_hash=derived_code_hash("figures"),
     wildcard_constraints:
-        page="claims|robustness",
+        page="claims|robustness|beyond",
     conda:
         "../envs/gdir.yaml"
     log:

@@ -38,6 +38,8 @@ def table_category(wildcards):
 
 
 def page_md(wildcards):
-    """The claims audit (one for every fidelity: it reads the paper's and the clean results) or
-    this run's robustness report."""
-    return "paper_tables/claims.md" if wildcards.page == "claims" else f"{TABLES}/robustness.md"
+    """The claims audit (one for every fidelity: it reads the paper's and the clean results), or
+    this run's robustness report or beyond report."""
+    if wildcards.page == "claims":
+        return "paper_tables/claims.md"
+    return f"{TABLES}/{wildcards.page}.md"

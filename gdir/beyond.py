@@ -1,0 +1,329 @@
+"""The paper's agents on environments it never tried (``gdir beyond``, ``snakemake -j2 beyond``).
+
+The grid (:func:`gdir.experiments.beyond_cells`): every agent row of the paper's per-agent
+tables that applies to each extra env id (config ``extra_envs``: any registered family, a
+plugin's included), trial 0, plus the robustness grid's variation of it: trials 1..S of every
+cell whose trial 0 drew random numbers, and trial 0 on instances 2..I+1 of an environment that
+has instances.  The cells travel in the workflow's shards like every other grid's.
+
+This module summarises them with the robustness report's statistics
+(:func:`gdir.robustness.robustness_report` with rows of no paper table: rliable's IQM with a
+stratified-bootstrap 95 % interval, seeded per estimate from its name; the probability of
+improvement of each GDIR agent over its registered twin, and of replay over none), adds the
+breadth-first optimum of each environment that is a graph (:func:`gdir.envs.base.shortest_path`
+on the plain instance; a continuous environment has none), and renders
+``paper_tables/beyond.{md,tex}`` and the figure ``paper_figures/beyond.{png,pdf}``
+(:func:`gdir.figures.beyond.beyond_figure`).  Everything is read from the results frame
+(:func:`gdir.frame.load_frame`); labels, twins and the row order come from the registry.
+"""
+
+from __future__ import annotations
+
+from gdir import experiments as ex
+from gdir import registry
+from gdir.robustness import Estimate, _est, _fmt, _poi, robustness_report
+
+
+class BeyondError(ValueError):
+    """The beyond grid is incomplete under a results folder (the message names what is missing)."""
+
+
+def rows(envs) -> list[tuple[None, str, object]]:
+    """``(None, row label, cell)`` of the base cells (no paper table), the registry's labels."""
+    return [(None, registry.agent_label(c.agent), c) for c in ex.beyond_base_cells(envs)]
+
+
+def optimum(env: str) -> int | None:
+    """Steps of a shortest path from the start to a goal of the plain instance (BFS), or None for
+    an environment that is not a graph (classic control) or whose goal cannot be reached."""
+    from gdir.envs import build_env
+    from gdir.envs.base import Graph, shortest_path
+
+    graph = build_env(env)
+    if not isinstance(graph, Graph):
+        return None
+    path = shortest_path(graph)
+    return None if path is None else len(path) - 1
+
+
+def missing_cells(frame, envs, seeds: int, instances: int) -> list[str]:
+    """Cell ids of the grid without a row in ``frame``: base cells, the seeds of a base cell
+    whose trial 0 drew random numbers (or records no draws), and the instance cells."""
+    import pandas as pd
+
+    present = set(frame["cell_id"])
+    out = []
+    for cell in ex.beyond_base_cells(envs):
+        if cell.id not in present:
+            out.append(cell.id)
+            continue
+        flag = frame.loc[frame["cell_id"] == cell.id, "seed_invariant"].iloc[0]
+        wanted = ex.instance_cells(cell, instances)
+        if flag is pd.NA or not bool(flag):
+            wanted = ex.seed_cells(cell, seeds) + wanted
+        out += [c.id for c in wanted if c.id not in present]
+    return out
+
+
+def beyond_report(frame, envs, seeds: int, instances: int) -> dict:
+    """The robustness report of the beyond grid, with each environment's label, kind, BFS optimum
+    and instances.  :class:`BeyondError` when a cell of the grid has no result."""
+    envs = list(dict.fromkeys(ex.extra_env(e) for e in envs))
+    missing = missing_cells(frame, envs, seeds, instances)
+    if missing:
+        root = frame["root"].iloc[0] if len(frame) else "results"
+        raise BeyondError(
+            f"{root}: {len(missing)} cell(s) of the beyond grid have no result (first: {missing[0]});"
+            " run `snakemake -j2 beyond` again (a cell planned seed-invariant may draw random numbers now)"
+        )
+    report = robustness_report(frame, {}, seeds, instances, rows=rows(envs))
+    steps = dict(zip(frame["cell_id"], frame["steps_min"], strict=True))
+    for e in report["cells"]:
+        x = steps[ex.Cell(e["env"], e["agent"], e["replay"]).id]
+        e["steps_min"] = None if x != x else float(x)  # NaN: unsolved
+    from gdir.envs import env_label
+
+    report["envs"] = [
+        {
+            "env": e,
+            "label": env_label(e),
+            "kind": registry.lookup_env(e)[0].kind,
+            "optimum": optimum(e),
+            "instances": list(ex.instance_numbers(e, instances)),
+        }
+        for e in envs
+    ]
+    return report
+
+
+# --- rendering ------------------------------------------------------------------------------
+
+
+def _agent(entry) -> str:
+    """The row label, marked ``(no replay)`` where the agent has replay (as the robustness report)."""
+    return entry["row"] + ("" if entry["replay"] or not registry.agent(entry["agent"]).replay else " (no replay)")
+
+
+def _stats(s, seed_invariant: bool = False) -> list[str]:
+    """n, IQM first solve [CI], solve rate, IQM min steps of a seeds or instances entry."""
+    if s == "one":
+        return ["one instance", "", "", ""]
+    if s is None:
+        return ["0", "?", "", ""]
+    n = "seed-invariant" if seed_invariant else str(s["n"])
+    return [n, _est(s["first_solve"]), _est(s["solve_rate"], True), _est(s["min_steps"])]
+
+
+def _min_steps(entry, opt: int | None) -> str:
+    """Trial 0's min steps against the optimum: ``58 / 58``; ``-`` when unsolved."""
+    steps = entry.get("steps_min")
+    mine = "-" if steps is None else _fmt(steps)
+    return mine if opt is None else f"{mine} / {opt}"
+
+
+def _cells_of(report, env: str) -> list[dict]:
+    return [e for e in report["cells"] if e["env"] == env]
+
+
+HEADER = [
+    "Agent",
+    "Trial 0",
+    "Min steps / optimum",
+    "Seeds",
+    "IQM first solve [95% CI]",
+    "Solve rate",
+    "IQM min steps",
+    "Instances",
+    "IQM first solve [95% CI]",
+    "Solve rate",
+    "IQM min steps",
+]
+POI_HEADER = ["Comparison", "P(first solve sooner), seeds", "instances"]
+
+
+def _row(entry, opt) -> list[str]:
+    return [
+        _agent(entry),
+        _fmt(entry["ours"]) if entry["ours_solved"] else "-",
+        _min_steps(entry, opt),
+        *_stats(entry["seeds"], entry["seed_invariant"]),
+        *_stats(entry["instances"]),
+    ]
+
+
+def _poi_rows(report, env: str) -> list[list[str]]:
+    """The comparisons of ``env``: each GDIR agent over its twin (with, then without replay), then
+    replay over none; P(first solve sooner) over seeds and over instances."""
+    out = []
+    for r in sorted((r for r in report["improvements"] if r["env"] == env), key=lambda r: r["kind"] != "GDIR"):
+        if r["kind"] == "GDIR":
+            what = f"{registry.agent_label(r['x'])} over {registry.agent_label(r['y'])}"
+            what += "" if r["replay"] else " (no replay)"
+        else:
+            what = f"{registry.agent_label(r['x'])}: replay over none"
+        out.append([what, _poi(r["seeds"]), _poi(r["instances"])])
+    return out
+
+
+def _env_line(info) -> str:
+    kind = info["kind"]
+    if info["optimum"] is not None:
+        opt = f"BFS optimum {info['optimum']} steps"
+    else:
+        opt = "no BFS optimum (not a graph)" if kind == "continuous" else "no path to a goal"
+    inst = info["instances"]
+    where = f"{len(inst)} other instances ({inst[0]}-{inst[-1]}" if inst else "one instance"
+    if inst:
+        skipped = [s for s in range(2, inst[-1] + 1) if s not in inst]
+        where += (", skipping " + ", ".join(map(str, skipped)) if skipped else "") + ")"
+    return f"{kind}; {opt}; {where}."
+
+
+def render_md(report) -> str:
+    from gdir.tables import md_escape
+
+    def table(header, rows):
+        lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        return lines + ["| " + " | ".join(md_escape(c) for c in row) + " |" for row in rows]
+
+    out = [
+        "# Beyond the paper: its agents on environments it never tried",
+        "",
+        "Generated by `gdir beyond` (`snakemake -j2 beyond`, config `extra_envs`) from the cached results. "
+        "Every agent row of the paper's per-agent tables that applies to each environment, at trial 0, over "
+        f"agent seeds (trials 1-{report['seeds']}, run i of trial k seeded with 100k+i; a cell whose runs drew no "
+        "random number is seed-invariant and stands for every seed) and over "
+        f"{report['instances']} other instances where the environment has them (trial 0). Statistics as in rliable "
+        "(Agarwal et al., 2021): interquartile mean (IQM) with a stratified-bootstrap 95% interval "
+        f"({report['reps']} resamples, percentile method, fixed seeds). First solve run: an unsolved cell counts as "
+        "the run budget; '-' at trial 0: unsolved. Solve rate: mean over seeds or instances. Min steps: trial 0's "
+        "against the breadth-first optimum of the environment (none for an environment that is not a graph); IQM "
+        "over the cells that solved.",
+        "",
+    ]
+    if not report["envs"]:
+        out += ["No environments beyond the paper: config `extra_envs` is empty (workflow/config.yaml).", ""]
+        return "\n".join(out)
+    for info in report["envs"]:
+        env = info["env"]
+        out += [f"## {info['label']} (`{env}`)", "", _env_line(info), ""]
+        out += table(HEADER, [_row(e, info["optimum"]) for e in _cells_of(report, env)])
+        poi = _poi_rows(report, env)
+        if poi:
+            out += [
+                "",
+                "Probability of improvement: P(X's first solve run is earlier than Y's), rliable's on -first solve "
+                "run (0.5 = no difference); '(better)' / '(worse)': the 95% interval excludes 0.5.",
+                "",
+                *table(POI_HEADER, poi),
+            ]
+        out.append("")
+    return "\n".join(out)
+
+
+def render_tex(report) -> str:
+    """Two longtables (booktabs, longtable): first solve run per environment and agent over seeds
+    and instances, and the probabilities of improvement."""
+    import re
+
+    from gdir.tables import tex_escape
+
+    def row(cells):
+        return " & ".join(tex_escape(c) for c in cells) + r" \\"
+
+    def longtable(spec, caption, header, body):
+        return [
+            r"{\tiny\setlength{\tabcolsep}{1pt}\setlength{\LTcapwidth}{\textwidth}",
+            rf"\begin{{longtable}}{{{spec}}}",
+            rf"\caption{{{caption}}}\\",
+            r"\toprule",
+            row(header),
+            r"\midrule",
+            r"\endhead",
+            *body,
+            r"\bottomrule",
+            r"\end{longtable}",
+            "}",
+            "",
+        ]
+
+    out = ["% The paper's agents on environments beyond it (gdir beyond); needs booktabs and longtable.", ""]
+    if not report["envs"]:
+        return "\n".join(out + ["No environments beyond the paper: config extra\\_envs is empty.", ""])
+    short = {"seed-invariant": "inv.", "one instance": "one"}
+    body, poi = [], []
+    for k, info in enumerate(report["envs"]):
+        heading = rf"\multicolumn{{9}}{{l}}{{\textbf{{{tex_escape(info['label'])}}}: {tex_escape(_env_line(info))}}} \\"
+        body += ([r"\midrule"] if k else []) + [heading]
+        for e in _cells_of(report, info["env"]):
+            r = _row(e, info["optimum"])
+            cells = [r[0].replace(" (no replay)", ", no rep."), r[1], r[2]]
+            cells += [short.get(r[3], r[3]), r[4], r[5], short.get(r[7], r[7]), r[8], r[9]]
+            body.append(row(cells))
+        for p in _poi_rows(report, info["env"]):
+            poi.append(row([info["label"], p[0], *(re.sub(r" n=\d+$", "", x) for x in p[1:])]))
+    header = [
+        "Agent",
+        "Trial 0",
+        "Steps/opt.",
+        "Seeds",
+        "IQM [95% CI]",
+        "Solve rate",
+        "Inst.",
+        "IQM [95% CI]",
+        "Solve rate",
+    ]
+    out += longtable(
+        "lrrrrrrrr",
+        f"The paper's agents beyond it: first solve run over seeds (trials 1-{report['seeds']}) and over "
+        f"{report['instances']} instances, IQM with a stratified-bootstrap 95\\% interval, mean solve rate; "
+        "unsolved = the run budget; inv. = seed-invariant; Steps/opt. = trial 0's min steps / BFS optimum.",
+        header,
+        body,
+    )
+    if poi:
+        out += longtable(
+            "llll",
+            r"Probability of solving first sooner (rliable), 95\% interval.",
+            ["Environment", "Comparison", "Seeds", "Instances"],
+            poi,
+        )
+    return "\n".join(out)
+
+
+def main(args) -> int:
+    """``gdir beyond``: write beyond.md, .tex (and the figure) from the results frame."""
+    from gdir.frame import load_frame
+    from gdir.results import write_text_atomic
+
+    envs = list(dict.fromkeys(ex.extra_env(e) for e in args.env))  # CellError: cli's one line
+    if envs:
+        frame = load_frame(args.results)  # a missing or empty folder: cli's one line, nothing written
+        report = beyond_report(frame, envs, args.seeds, args.instances)
+    else:
+        from gdir.robustness import REPS
+
+        report = {
+            "seeds": args.seeds,
+            "instances": args.instances,
+            "reps": REPS,
+            "cells": [],
+            "envs": [],
+            "improvements": [],
+        }
+    texts = [(args.out_md, render_md(report)), (args.out_tex, render_tex(report))]
+    if args.png or args.pdf:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from gdir.figures.beyond import beyond_figure
+        from gdir.figures.render import save
+
+        save(beyond_figure(report), args.png, args.pdf)
+    for path, text in texts:
+        if path:
+            write_text_atomic(path, text)
+    return 0
+
+
+__all__ = ["BeyondError", "Estimate", "beyond_report", "main", "render_md", "render_tex", "rows"]

@@ -1,0 +1,85 @@
+"""The beyond figure: the paper's agents on the extra environments (``gdir beyond --png``).
+
+One panel per environment: each agent row's first solve run (IQM over seeds, and over instances
+where the environment has them) with its stratified-bootstrap 95 % interval, drawn from the
+report of :func:`gdir.beyond.beyond_report`, so that the figure and ``beyond.md`` show the same
+numbers.  The twin without GDIR of a GDIR agent has a hollow marker of the same colour (the
+registry gives twins one colour), next to it in the registry's row order; labels are the
+registry's.  Not one of the ``python -m gdir.figures``
+figures: it needs the config's env ids, and its code record is the beyond rule's.
+"""
+
+from __future__ import annotations
+
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from gdir import registry
+from gdir.figures.plots import _grid, _legend_below, _plain_log, agent_colour, agent_label, env_label
+
+#: (report key, x offset, marker) of the two variations.
+AXES = (("seeds", -0.15, "o"), ("instances", 0.15, "s"))
+
+
+def _row_label(entry) -> str:
+    agent = agent_label(entry["agent"])
+    return agent if entry["replay"] or not registry.agent(entry["agent"]).replay else f"{agent} (no replay)"
+
+
+def beyond_figure(report: dict) -> Figure:
+    """First solve run IQM [95 % CI] per agent row, over seeds and over instances, per environment."""
+    infos = report["envs"]
+    budget = max([float(e["ours"]) for e in report["cells"]] + [1.0])
+    fig, axes = _grid(max(len(infos), 1), min(max(len(infos), 1), 2), size=(6.4, 3.4))
+    if not infos:
+        axes[0].text(
+            0.5,
+            0.5,
+            "no environments beyond the paper (config extra_envs is empty)",
+            ha="center",
+            va="center",
+            transform=axes[0].transAxes,
+        )
+        axes[0].set_axis_off()
+    twins = {n for _, n in registry.gdir_twins()}  # the twins without GDIR
+    for ax, info in zip(axes, infos, strict=False):
+        entries = [e for e in report["cells"] if e["env"] == info["env"]]
+        for i, e in enumerate(entries):
+            for key, dx, marker in AXES:
+                s = e[key]
+                if not isinstance(s, dict):
+                    continue
+                est = s["first_solve"]
+                colour = agent_colour(e["agent"])
+                line = ax.errorbar(
+                    [i + dx],
+                    [est.value],
+                    yerr=[[est.value - est.lo], [est.hi - est.value]],
+                    fmt=marker,
+                    ms=5,
+                    color=colour,
+                    mfc="white" if e["agent"] in twins else colour,
+                    capsize=2,
+                    lw=1,
+                )
+                line.lines[0].set_gid(f"{info['env']}:{e['agent']}:{'replay' if e['replay'] else 'no-replay'}:{key}")
+        ax.set_xticks(
+            range(len(entries)), [_row_label(e) for e in entries], rotation=45, ha="right", fontsize="x-small"
+        )
+        _plain_log(ax)
+        ax.set_ylim(0.8, budget * 1.3)
+        ax.set_ylabel("first solve run (IQM)")
+        ax.set_title(env_label(info["env"]), fontsize="medium")
+    handles = [
+        Line2D([], [], color="0.3", marker="o", ls="none", label="over agent seeds (95% CI)"),
+        Line2D([], [], color="0.3", marker="s", ls="none", label="over environment instances (95% CI)"),
+        Line2D(
+            [], [], color="0.3", marker="o", mfc="white", ls="none", label="hollow: a GDIR agent's twin without GDIR"
+        ),
+    ]
+    fig.suptitle(
+        f"Beyond the paper: first solve run over {report['seeds']} seeds and {report['instances']} "
+        "instances (unsolved = the run budget)"
+    )
+    _legend_below(fig, handles, ncol=3)
+    return fig

@@ -1,0 +1,299 @@
+"""The paper's agents on environments beyond it (gdir/beyond.py, gdir/figures/beyond.py,
+workflow/rules/beyond.smk): the report's numbers are the robustness statistics of the grid's
+cells, read from the frame; labels, twins and order are the registry's; a missing folder, a
+missing cell or an unknown env id is one line; rendering is deterministic; the LaTeX compiles;
+the figure draws what the report holds; the workflow plans the grid's cells in shards, only the
+seeds of cells that draw random numbers once trial 0 is present, and nothing once all are."""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+from conftest import require_file, run_gdir
+from synthetic import DRAWING, write_cells
+
+matplotlib.use("Agg")
+
+from gdir import beyond, registry  # noqa: E402
+from gdir import experiments as ex  # noqa: E402
+from gdir.envs import build_env, env_label  # noqa: E402
+from gdir.envs.base import shortest_path  # noqa: E402
+from gdir.frame import load_frame  # noqa: E402
+from gdir.robustness import interval, probability_of_improvement  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+ENVS = ["walled-maze-30", "unwalled-maze-30"]  # beyond the paper's sizes: one instance, and drawn layouts
+SEEDS, INSTANCES = 3, 3
+
+
+def _grid(envs=ENVS, seeds=SEEDS, instances=INSTANCES):
+    base = ex.beyond_base_cells(envs)
+    return base + ex.beyond_cells(envs, lambda c: c.agent in DRAWING, seeds, instances)
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("beyond") / "results"
+    write_cells(root, _grid(), current=False)
+    return root
+
+
+@pytest.fixture(scope="module")
+def report(results):
+    return beyond.beyond_report(load_frame(results), ENVS, SEEDS, INSTANCES)
+
+
+def test_the_grid_is_every_agent_row_with_the_robustness_seeds_and_instances():
+    base = ex.beyond_base_cells(ENVS)
+    assert len(base) == 2 * 17  # 11 replay-table rows, 6 no-replay rows (the Go-Explore variants)
+    grid = ex.beyond_cells(ENVS, lambda c: c.agent in DRAWING, SEEDS, INSTANCES)
+    seeds = [c for c in grid if c.trial >= 1]
+    assert {(c.env, c.agent, c.replay) for c in seeds} == {
+        (c.env, c.agent, c.replay) for c in base if c.agent in DRAWING
+    }
+    assert len(seeds) == SEEDS * sum(c.agent in DRAWING for c in base)
+    instances = [c for c in grid if c.trial == 0]
+    assert {c.env for c in instances} == {f"unwalled-maze-30-l{s}" for s in ex.instance_numbers("unwalled-maze-30", 3)}
+    assert len(instances) == INSTANCES * 17  # the walled maze has one instance
+
+
+def test_the_report_holds_every_row_in_the_registrys_order_and_labels(report):
+    assert [e["env"] for e in report["envs"]] == ENVS
+    for info in report["envs"]:
+        rows = [e for e in report["cells"] if e["env"] == info["env"]]
+        assert [(e["agent"], e["replay"]) for e in rows] == [
+            (c.agent, c.replay) for c in ex.beyond_base_cells([info["env"]])
+        ]
+        assert [e["row"] for e in rows] == [registry.agent_label(e["agent"]) for e in rows]
+        assert info["label"] == env_label(info["env"])
+        assert info["optimum"] == len(shortest_path(build_env(info["env"]))) - 1
+    walled, unwalled = report["envs"]
+    assert walled["instances"] == [] and unwalled["instances"] == list(ex.instance_numbers("unwalled-maze-30", 3))
+
+
+def test_the_numbers_are_the_robustness_statistics_of_the_frame(results, report):
+    frame = load_frame(results)
+    entry = next(e for e in report["cells"] if e["env"] == "unwalled-maze-30" and e["agent"] == "go-explore-gdir")
+    seeds = frame[(frame["env"] == "unwalled-maze-30") & (frame["agent"] == "go-explore-gdir") & frame["replay"]]
+    seeds = seeds[seeds["trial"].between(1, SEEDS)].sort_values("trial")
+    expected = interval(
+        seeds["first_solve_run_budget"].to_numpy(float),
+        "iqm",
+        f"{ex.Cell('unwalled-maze-30', 'go-explore-gdir', True).id}/seeds/first",
+    )
+    assert entry["seeds"]["first_solve"] == expected and entry["seeds"]["n"] == SEEDS
+    assert not entry["seed_invariant"]
+    invariant = next(e for e in report["cells"] if e["env"] == "walled-maze-30" and e["agent"] == "explore-count")
+    assert invariant["seed_invariant"] and invariant["instances"] == "one"
+    # the GDIR twins, from the registry, with and without replay, and replay over none
+    gdir = {(r["env"], r["x"], r["y"], r["replay"]) for r in report["improvements"] if r["kind"] == "GDIR"}
+    assert gdir == {
+        (env, g, n, replay)
+        for env in ENVS
+        for g, n in registry.gdir_twins()
+        for replay in (True, False)
+        if (registry.agent(g).replay or replay)
+    }
+    rec = next(
+        r
+        for r in report["improvements"]
+        if r["kind"] == "GDIR" and r["env"] == "unwalled-maze-30" and r["x"] == "go-explore-gdir" and r["replay"]
+    )
+    twin = frame[(frame["env"] == "unwalled-maze-30") & (frame["agent"] == "go-explore") & frame["replay"]]
+    twin = twin[twin["trial"].between(1, SEEDS)].sort_values("trial")
+    x = -seeds["first_solve_run_budget"].to_numpy(float)[:, None]
+    y = -twin["first_solve_run_budget"].to_numpy(float)[:, None]
+    name = "GDIR/unwalled-maze-30/go-explore-gdir/go-explore/True/seeds"
+    assert rec["seeds"] == probability_of_improvement(x, y, name)
+    assert rec["instances"].n == INSTANCES
+
+
+def test_markdown_and_latex_name_every_row_and_comparison(report):
+    md, tex = beyond.render_md(report), beyond.render_tex(report)
+    for info in report["envs"]:
+        assert f"## {info['label']} (`{info['env']}`)" in md
+        assert f"BFS optimum {info['optimum']} steps" in md
+        assert rf"\textbf{{{info['label']}}}" in tex
+    assert md.count("\n| Go-Explore-Count GDIR (no replay) |") == 2
+    assert "| Go-Explore GDIR over Go-Explore (no replay) |" in md
+    assert "| Explore-Count: replay over none |" in md
+    assert tex.count(r"\begin{longtable}") == 2 and tex.count(r"\end{longtable}") == 2
+    body = [ln for ln in tex.splitlines() if ln.endswith(r" \\") and "&" in ln]
+    assert {ln.count("&") for ln in body[: 1 + 2 * 17]} == {8}  # 9 columns, header and every row
+
+
+def test_rendering_twice_gives_identical_bytes(results, tmp_path):
+    outs = []
+    for k in range(2):
+        d = tmp_path / str(k)
+        args = argparse.Namespace(
+            env=ENVS,
+            results=str(results),
+            seeds=SEEDS,
+            instances=INSTANCES,
+            out_md=str(d / "b.md"),
+            out_tex=str(d / "b.tex"),
+            png=str(d / "b.png"),
+            pdf=str(d / "b.pdf"),
+        )
+        d.mkdir()
+        assert beyond.main(args) == 0
+        outs.append({p.name: p.read_bytes() for p in d.iterdir()})
+    assert outs[0] == outs[1] and sorted(outs[0]) == ["b.md", "b.pdf", "b.png", "b.tex"]
+
+
+def test_the_figure_draws_the_reports_intervals(report):
+    from gdir.figures.beyond import beyond_figure
+    from gdir.figures.plots import agent_colour, agent_label
+
+    fig = beyond_figure(report)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in axes] == [env_label(e) for e in ENVS]
+    twins = {n for _, n in registry.gdir_twins()}
+    for ax, info in zip(axes, report["envs"], strict=True):
+        rows = [e for e in report["cells"] if e["env"] == info["env"]]
+        labels = [t.get_text() for t in ax.get_xticklabels()]
+        assert labels == [
+            agent_label(e["agent"]) + ("" if e["replay"] or not registry.agent(e["agent"]).replay else " (no replay)")
+            for e in rows
+        ]
+        lines = {ln.get_gid(): ln for ln in ax.get_lines() if ln.get_gid()}
+        expected = {
+            f"{info['env']}:{e['agent']}:{'replay' if e['replay'] else 'no-replay'}:{key}": (i, e, key)
+            for i, e in enumerate(rows)
+            for key in ("seeds", "instances")
+            if isinstance(e[key], dict)
+        }
+        assert set(lines) == set(expected)
+        assert sum(k.endswith(":instances") for k in lines) == (17 if info["instances"] else 0)
+        for gid, (i, e, key) in expected.items():
+            ln = lines[gid]
+            assert ln.get_ydata()[0] == e[key]["first_solve"].value
+            assert abs(ln.get_xdata()[0] - i) < 0.5
+            assert matplotlib.colors.same_color(ln.get_color(), agent_colour(e["agent"]))
+            assert (ln.get_markerfacecolor() == "white") == (e["agent"] in twins)
+
+
+def test_no_extra_envs_renders_an_empty_report_without_reading_results(tmp_path):
+    out = run_gdir(
+        "beyond", "--results", "nothing", "--out-md", "b.md", "--out-tex", "b.tex", "--png", "b.png", cwd=tmp_path
+    )
+    assert out.returncode == 0, out.stderr
+    assert "config `extra_envs` is empty" in (tmp_path / "b.md").read_text()
+    assert "extra\\_envs is empty" in (tmp_path / "b.tex").read_text()
+    assert (tmp_path / "b.png").stat().st_size > 0
+
+
+def test_a_missing_folder_a_missing_cell_or_an_unknown_env_is_one_line(results, tmp_path):
+    args = ["--out-md", "b.md", "--out-tex", "b.tex", "--seeds", str(SEEDS), "--instances", str(INSTANCES)]
+    out = run_gdir("beyond", "--results", "absent", "--env", ENVS[0], *args, cwd=tmp_path)
+    assert out.returncode == 1 and out.stderr.splitlines() == ["gdir: error: results folder absent is missing"]
+    out = run_gdir("beyond", "--results", str(results), "--env", "walled-mase-30", *args, cwd=tmp_path)
+    assert out.returncode == 2 and len(out.stderr.splitlines()) == 1 and "walled-maze" in out.stderr
+    partial = tmp_path / "partial"
+    shutil.copytree(results, partial)
+    gone = ex.Cell("walled-maze-30", "random", False, 2).id
+    (partial / f"{gone}.json").unlink()
+    out = run_gdir("beyond", "--results", str(partial), "--env", ENVS[0], *args, cwd=tmp_path)
+    assert out.returncode == 2 and len(out.stderr.splitlines()) == 1, out.stderr
+    assert f"1 cell(s) of the beyond grid have no result (first: {gone})" in out.stderr
+    assert not list(tmp_path.glob("b.*"))
+
+
+def test_the_latex_compiles(report, tmp_path):
+    from test_latex import pdflatex
+
+    tex = tmp_path / "beyond.tex"
+    tex.write_text(beyond.render_tex(report))
+    proc, log = pdflatex(tmp_path, [tex])
+    errors = [ln for ln in log.splitlines() if ln.startswith("!")]
+    assert proc.returncode == 0 and not errors, "\n".join(errors) or proc.stdout[-3000:]
+    assert not [ln for ln in log.splitlines() if ln.startswith("Overfull \\hbox")]
+
+
+# --- the workflow ---------------------------------------------------------------------------
+
+SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+CONFIG = [
+    "--config",
+    f"extra_envs=[{', '.join(ENVS)}]",
+    f"robustness_seeds={SEEDS}",
+    f"robustness_instances={INSTANCES}",
+]
+
+
+def _snakemake(cwd: Path, *args: str) -> str:
+    env = {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
+    proc = subprocess.run(
+        [SNAKEMAKE, "-c1", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600, check=False
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+def _jobs(text: str) -> dict[str, int]:
+    counts = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", text, re.M)}
+    counts.pop("total", None)
+    return counts
+
+
+def _shard_cells(cwd: Path, text: str) -> set[str]:
+    cells = set()
+    for name in set(re.findall(r"wildcards: shard=(\S+)", text)):
+        lines = (cwd / "logs" / "shards" / name / "cells").read_text().splitlines()
+        cells |= {line for line in lines if not line.startswith("#")}
+    return cells
+
+
+def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_nothing(tmp_path):
+    require_file(SNAKEMAKE, "the snakemake executable")
+    for name in ("Snakefile", "workflow", "profiles", "gdir"):
+        src = ROOT / name
+        (
+            shutil.copytree(src, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__"))
+            if src.is_dir()
+            else shutil.copy2(src, tmp_path / name)
+        )
+    base = ex.beyond_base_cells(ENVS)
+    # No result: every base cell counts as seed-dependent (its seeds are planned with it).
+    text = _snakemake(tmp_path, "-n", "beyond", *CONFIG)
+    every = ex.beyond_cells(ENVS, lambda c: True, SEEDS, INSTANCES)
+    assert _shard_cells(tmp_path, text) == {c.id for c in base + every}
+    jobs = _jobs(text)
+    assert "cell" not in jobs and jobs["beyond_outputs"] == 1 and jobs["beyond"] == 1 and jobs["shard"] >= 2
+    # Trial 0 present: the seeds of the cells that drew random numbers, and the instances.
+    write_cells(tmp_path / "results", base)
+    text = _snakemake(tmp_path, "-n", "beyond", *CONFIG)
+    grid = ex.beyond_cells(ENVS, lambda c: c.agent in DRAWING, SEEDS, INSTANCES)
+    assert _shard_cells(tmp_path, text) == {c.id for c in grid}
+    # Every cell present: the rule renders (no cell), then nothing is left to do.
+    write_cells(tmp_path / "results", grid)
+    text = _snakemake(tmp_path, "-n", "beyond", *CONFIG)
+    assert _jobs(text) == {"beyond_outputs": 1, "beyond": 1}
+    _snakemake(tmp_path, "beyond", *CONFIG)
+    rendered = (tmp_path / "paper_tables" / "beyond.md").read_bytes()
+    assert b"## Walled Maze 30x30 (`walled-maze-30`)" in rendered
+    assert (tmp_path / "paper_tables" / "code-hash" / "beyond").read_text().strip()
+    assert _jobs(_snakemake(tmp_path, "-n", "beyond", *CONFIG)) == {}
+    # Without extra envs: no cell, an empty report.
+    text = _snakemake(tmp_path, "-n", "beyond", "--forcerun", "beyond_outputs")
+    assert _jobs(text) == {"beyond_outputs": 1, "beyond": 1}
+    # The same results rendered again give the same bytes.
+    (tmp_path / "paper_tables" / "beyond.md").unlink()
+    _snakemake(tmp_path, "beyond", *CONFIG)
+    assert (tmp_path / "paper_tables" / "beyond.md").read_bytes() == rendered
+
+
+def test_a_twin_pair_has_a_probability_of_improvement_in_both_axes(report):
+    both = [r for r in report["improvements"] if r["env"] == "unwalled-maze-30" and r["kind"] == "GDIR"]
+    assert both and all(r["seeds"] is not None and r["instances"] is not None for r in both)
+    assert all(0.0 <= r["seeds"].lo <= r["seeds"].value <= r["seeds"].hi <= 1.0 for r in both)
+    assert np.isfinite([r["instances"].value for r in both]).all()
