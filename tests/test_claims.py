@@ -479,3 +479,36 @@ def test_new_environments_view_reads_whatever_non_paper_results_are_present():
     assert cl.by_id("C07").beyond is None  # about named paper environments
     text = cl.render(cl.audit(to_frame(rows), to_frame(rows), PUB, reps=10, claims=[cl.by_id("C30")]))
     assert "## New environments" in text and "unwalled-maze-37" in text
+
+
+def test_new_environments_gdir_twin_items_carry_rliables_probability_of_improvement():
+    """Over the seeds and instances present (trial k at instance 1; trial 0 at instance S), each
+    GDIR-twin item of the new-environments view adds rliable's PoI with its interval, and the part
+    its aggregate over the pairs; without varied runs (trial 0 only) the detail stays as it was."""
+    from gdir.claims.stats import probability_of_improvement_ci
+
+    env = "unwalled-maze-37"
+    firsts = {GECG: [2, 4, 1, 3], GEC: [5, 3, 8, 9]}  # trials 0-3
+    inst = {GECG: [6, 2, 7], GEC: [4, 9, 9]}  # instances 2-4, trial 0
+    rows = [
+        make_row(env, a, True, trial=k, first_solve_run=f, seed_invariant=False)
+        for a, fs_ in firsts.items()
+        for k, f in enumerate(fs_)
+    ]
+    rows += [
+        make_row(env, a, True, instance=s, first_solve_run=f) for a, v in inst.items() for s, f in zip((2, 3, 4), v)
+    ]
+    recs = cl.views.records(to_frame(rows))
+    audits = cl.audit(to_frame(rows), to_frame(rows), PUB, reps=10, claims=[cl.by_id("C30")])
+    part = audits[0].beyond.parts[0]
+    (item,) = part.items
+    p_s = probability_of_improvement_ci(-np.array(firsts[GECG], float)[:, None], -np.array(firsts[GEC], float)[:, None])
+    p_i = probability_of_improvement_ci(-np.array(inst[GECG], float)[:, None], -np.array(inst[GEC], float)[:, None])
+    expected = f"PoI {p_s[0]:.2f} [{p_s[1]:.2f}, {p_s[2]:.2f}] over 4 seeds, {p_i[0]:.2f} [{p_i[1]:.2f}, {p_i[2]:.2f}] over 3 instances"
+    assert item.detail == f"2 vs 5; {expected}"
+    assert part.note == f"rliable over all 1 pairs: {expected}"
+    assert f"  - rliable over all 1 pairs: {expected}" in cl.render(audits)
+    # trial 0 alone: no probability of improvement
+    v = cl.View(cl.views.beyond_view(recs))
+    v.scores = cl.stats.score_tables(cl.views.paper_view(recs), "first_solve_run_budget")
+    assert cl.by_id("C30").evaluate_beyond(v).parts[0].items[0].detail == "2 vs 5"

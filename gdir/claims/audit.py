@@ -11,6 +11,7 @@ from gdir.claims.stats import REPS, probability_of_improvement_ci, score_tables,
 from gdir.claims.views import (
     CLEAN_ROOT,
     View,
+    beyond_records,
     beyond_view,
     clean_view,
     instance_view,
@@ -130,6 +131,7 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
     }
     seed_views, inst_views = build_views(paper)
     beyond = View(beyond_view(paper), "new environments")
+    beyond.scores = score_tables(beyond_records(paper), "first_solve_run_budget")
     tables: dict[str, dict] = {}
     cache: dict[tuple, tuple] = {}
     out = []

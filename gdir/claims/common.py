@@ -118,13 +118,39 @@ def twin_items(v: View, envs: Iterable[str], twins=TWINS, replay=True) -> list[I
 
 
 def present_twin_items(v: View, envs: Iterable[str], twins=TWINS) -> list[Item]:
-    """:func:`twin_items` over the pairs the view holds (the new-environments view)."""
-    return [
-        faster(v, e, g, n, label=f"{e}: {lab(g)} vs {lab(n)}")
-        for e in envs
-        for g, n in twins
-        if v.has(e, g) and v.has(e, n)
-    ]
+    """:func:`twin_items` over the pairs the view holds (the new-environments view); where the
+    view has score tables (:attr:`View.scores`), each item's detail adds rliable's probability of
+    improvement of the GDIR twin over seeds and over instances (:func:`poi_detail`)."""
+    items = []
+    for e in envs:
+        for g, n in twins:
+            if not (v.has(e, g) and v.has(e, n)):
+                continue
+            item = faster(v, e, g, n, label=f"{e}: {lab(g)} vs {lab(n)}")
+            poi = poi_detail(v, [(v.key(e, g), v.key(e, n))])
+            items.append(Item(item.label, item.outcome, f"{item.detail}; {poi}") if poi else item)
+    return items
+
+
+def poi_detail(v: View, tasks) -> str:
+    """rliable's probability that X first solves sooner than Y (pairs of cell keys ``tasks``,
+    averaged over them) with its 95 % interval, over seeds and over instances, from the view's
+    score tables: ``PoI 0.71 [0.55, 0.86] over 21 seeds, 0.60 [0.45, 0.75] over 20 instances``;
+    ``""`` without score tables or runs."""
+    from gdir.claims.stats import probability_of_improvement_ci, scores
+
+    if v.scores is None or not tasks:
+        return ""
+    comp = Comparison("GDIR twin", tuple(tasks))
+    out = []
+    for axis in ("seeds", "instances"):
+        sc = scores(v.scores, comp, axis)
+        if sc is None:
+            continue
+        x, y, runs, _ = sc
+        p, lo, hi = probability_of_improvement_ci(x, y)
+        out.append(f"{p:.2f} [{lo:.2f}, {hi:.2f}] over {min(runs)} {axis}")
+    return "PoI " + ", ".join(out) if out else ""
 
 
 def sign_test(items: list[Item]) -> tuple[float, Item]:
@@ -373,7 +399,11 @@ def beyond_gdir_faster(quantifier: str, kind: str | None = None):
 
     def predicate(v: View) -> Part:
         envs = [e for e in v.envs() if kind is None or env_kind(e) == kind]
-        return Part("the GDIR twin first solves in fewer runs", quantifier, tuple(present_twin_items(v, envs)))
+        items = tuple(present_twin_items(v, envs))
+        pairs = [(v.key(e, g), v.key(e, n)) for e in envs for g, n in TWINS if v.has(e, g) and v.has(e, n)]
+        poi = poi_detail(v, pairs)
+        note = f"rliable over all {len(pairs)} pairs: {poi}" if poi else ""
+        return Part("the GDIR twin first solves in fewer runs", quantifier, items, note)
 
     return predicate
 

@@ -315,6 +315,7 @@ def render(audits: list[Audit]) -> str:
                 f"- **New environments**: {a.beyond.status}"
                 + ("" if a.beyond.status == NA else f": {_esc(a.beyond.brief())}")
             )
+            lines += [f"  - {_esc(p.note)}" for p in a.beyond.parts if p.note]
         lines.append(f"- **Across seeds**: {_across_text(a.seeds, 'trial')}")
         lines.append(f"- **Across instances**: {_across_text(a.instances, 'draw')}")
         for label, axis, st in a.rliable:

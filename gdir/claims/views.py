@@ -166,6 +166,10 @@ class View:
         self.varied = varied
         #: Cells kept at their paper instance in an instance view (PPO: no instance cells).
         self.held = held
+        #: Score tables of every trial and instance of the view's cells
+        #: (:func:`gdir.claims.stats.score_tables`), for rliable's probability of improvement in
+        #: the items of the new-environments view; None elsewhere.
+        self.scores: dict | None = None
         self.accessed: set[tuple] = set()
         self._cache: dict[tuple, object] = {}
 
@@ -425,6 +429,13 @@ def beyond_view(frame) -> list[dict]:
     of the paper's (the registry's other families, other sizes), whatever results are present."""
     paper = paper_envs()
     return [r for r in paper_view(frame) if r["env_base"] not in paper]
+
+
+def beyond_records(frame) -> list[dict]:
+    """Every row (all trials, all instances) whose environment is not one of the paper's: the
+    seeds and instances behind the new-environments view's probabilities of improvement."""
+    paper = paper_envs()
+    return [r for r in _recs(frame) if r["env_base"] not in paper]
 
 
 def seed_trials(frame) -> list[int]:
