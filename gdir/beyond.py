@@ -151,14 +151,16 @@ def _row(entry, opt) -> list[str]:
     ]
 
 
-def _poi_rows(report, env: str) -> list[list[str]]:
+def _poi_rows(report, env: str, short: bool = False) -> list[list[str]]:
     """The comparisons of ``env``: each GDIR agent over its twin (with, then without replay), then
-    replay over none; P(first solve sooner) over seeds and over instances."""
+    replay over none; P(first solve sooner) over seeds and over instances.  ``short``: ``X over
+    twin`` instead of naming the twin (the LaTeX table's width)."""
     out = []
     for r in sorted((r for r in report["improvements"] if r["env"] == env), key=lambda r: r["kind"] != "GDIR"):
         if r["kind"] == "GDIR":
-            what = f"{registry.agent_label(r['x'])} over {registry.agent_label(r['y'])}"
-            what += "" if r["replay"] else " (no replay)"
+            twin = "its twin" if short else registry.agent_label(r["y"])
+            what = f"{registry.agent_label(r['x'])} over {twin}"
+            what += "" if r["replay"] else (", no rep." if short else " (no replay)")
         else:
             what = f"{registry.agent_label(r['x'])}: replay over none"
         out.append([what, _poi(r["seeds"]), _poi(r["instances"])])
@@ -251,41 +253,41 @@ def render_tex(report) -> str:
     if not report["envs"]:
         return "\n".join(out + ["No environments beyond the paper: config extra\\_envs is empty.", ""])
     short = {"seed-invariant": "inv.", "one instance": "one"}
+
+    def rate(s) -> str:  # the mean only: the intervals are in the Markdown
+        return f"{100 * s['solve_rate'].value:.0f}%" if isinstance(s, dict) else ""
+
+    def heading(info, columns: int) -> str:
+        text = rf"\textbf{{{tex_escape(info['label'])}}}: {tex_escape(_env_line(info))}"
+        return rf"\multicolumn{{{columns}}}{{l}}{{{text}}} \\"
+
     body, poi = [], []
     for k, info in enumerate(report["envs"]):
-        heading = rf"\multicolumn{{9}}{{l}}{{\textbf{{{tex_escape(info['label'])}}}: {tex_escape(_env_line(info))}}} \\"
-        body += ([r"\midrule"] if k else []) + [heading]
+        body += ([r"\midrule"] if k else []) + [heading(info, 9)]
         for e in _cells_of(report, info["env"]):
             r = _row(e, info["optimum"])
             cells = [r[0].replace(" (no replay)", ", no rep."), r[1], r[2]]
-            cells += [short.get(r[3], r[3]), r[4], r[5], short.get(r[7], r[7]), r[8], r[9]]
+            cells += [short.get(r[3], r[3]), r[4], rate(e["seeds"]), short.get(r[7], r[7]), r[8], rate(e["instances"])]
             body.append(row(cells))
-        for p in _poi_rows(report, info["env"]):
-            poi.append(row([info["label"], p[0], *(re.sub(r" n=\d+$", "", x) for x in p[1:])]))
-    header = [
-        "Agent",
-        "Trial 0",
-        "Steps/opt.",
-        "Seeds",
-        "IQM [95% CI]",
-        "Solve rate",
-        "Inst.",
-        "IQM [95% CI]",
-        "Solve rate",
-    ]
+        pairs = _poi_rows(report, info["env"], short=True)
+        if pairs:
+            poi += ([r"\midrule"] if poi else []) + [heading(info, 3)]
+            poi += [row([p[0], *(re.sub(r" n=\d+$", "", x) for x in p[1:])]) for p in pairs]
+    header = ["Agent", "Trial 0", "Steps/opt.", "Seeds", "IQM [95% CI]", "Solved", "Inst.", "IQM [95% CI]", "Solved"]
     out += longtable(
         "lrrrrrrrr",
         f"The paper's agents beyond it: first solve run over seeds (trials 1-{report['seeds']}) and over "
-        f"{report['instances']} instances, IQM with a stratified-bootstrap 95\\% interval, mean solve rate; "
-        "unsolved = the run budget; inv. = seed-invariant; Steps/opt. = trial 0's min steps / BFS optimum.",
+        f"{report['instances']} instances, IQM with a stratified-bootstrap 95\\% interval; Solved = mean solve "
+        "rate; unsolved = the run budget; inv. = seed-invariant; Steps/opt. = trial 0's min steps / BFS optimum.",
         header,
         body,
     )
     if poi:
         out += longtable(
-            "llll",
-            r"Probability of solving first sooner (rliable), 95\% interval.",
-            ["Environment", "Comparison", "Seeds", "Instances"],
+            "lll",
+            r"Probability of solving first sooner (rliable), 95\% interval: each GDIR agent over its twin "
+            r"without GDIR, and replay over none.",
+            ["Comparison", "Seeds", "Instances"],
             poi,
         )
     return "\n".join(out)
