@@ -69,9 +69,10 @@ def beyond_report(frame, envs, seeds: int, instances: int) -> dict:
     """The robustness report of the beyond grid, with each environment's label, kind, BFS optimum
     and instances.  :class:`BeyondError` when a cell of the grid has no result."""
     envs = list(dict.fromkeys(ex.extra_env(e) for e in envs))
+    root = frame["root"].iloc[0] if len(frame) else "results"
+    frame = frame[frame["env_base"].astype(str).isin(envs)]  # the grid's rows only (the paper's are many)
     missing = missing_cells(frame, envs, seeds, instances)
     if missing:
-        root = frame["root"].iloc[0] if len(frame) else "results"
         raise BeyondError(
             f"{root}: {len(missing)} cell(s) of the beyond grid have no result (first: {missing[0]});"
             " run `snakemake -j2 beyond` again (a cell planned seed-invariant may draw random numbers now)"
