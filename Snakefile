@@ -21,6 +21,13 @@ configfile: "workflow/config.yaml"
 for _key in ("compute_ppo",):
     if isinstance(config.get(_key), str) and config[_key].lower() in ("true", "false"):
         config[_key] = config[_key].lower() == "true"
+# `--config 'beyond_limits={acrobot: {seeds: 2, instances: 2}}'` arrives with strings inside a
+# mapping ("2"; "null" for a lifted limit): read them as YAML would.
+for _env, _limit in (config.get("beyond_limits") or {}).items():
+    if isinstance(_limit, str) and _limit.lower() in ("null", "none", "~", ""):
+        config["beyond_limits"][_env] = None
+    elif isinstance(_limit, dict):
+        config["beyond_limits"][_env] = {k: int(v) if isinstance(v, str) and v.isdigit() else v for k, v in _limit.items()}
 
 validate(config, "workflow/schemas/config.schema.yaml")
 

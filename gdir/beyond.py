@@ -46,11 +46,13 @@ def optimum(env: str) -> int | None:
     return None if path is None else len(path) - 1
 
 
-def missing_cells(frame, envs, seeds: int, instances: int) -> list[str]:
+def missing_cells(frame, envs, seeds: int, instances: int, limits=None) -> list[str]:
     """Cell ids of the grid without a row in ``frame``: base cells, the seeds of a base cell
-    whose trial 0 drew random numbers (or records no draws), and the instance cells."""
+    whose trial 0 drew random numbers (or records no draws), and the instance cells; each
+    environment's sizes are :func:`gdir.experiments.beyond_sizes` (``limits``)."""
     import pandas as pd
 
+    sizes = ex.beyond_sizes(envs, seeds, instances, limits)
     present = set(frame["cell_id"])
     out = []
     for cell in ex.beyond_base_cells(envs):
@@ -58,26 +60,50 @@ def missing_cells(frame, envs, seeds: int, instances: int) -> list[str]:
             out.append(cell.id)
             continue
         flag = frame.loc[frame["cell_id"] == cell.id, "seed_invariant"].iloc[0]
-        wanted = ex.instance_cells(cell, instances)
+        wanted = ex.instance_cells(cell, sizes[cell.env][1])
         if flag is pd.NA or not bool(flag):
-            wanted = ex.seed_cells(cell, seeds) + wanted
+            wanted = ex.seed_cells(cell, sizes[cell.env][0]) + wanted
         out += [c.id for c in wanted if c.id not in present]
     return out
 
 
-def beyond_report(frame, envs, seeds: int, instances: int) -> dict:
-    """The robustness report of the beyond grid, with each environment's label, kind, BFS optimum
-    and instances.  :class:`BeyondError` when a cell of the grid has no result."""
+def _merged_report(frame, envs, seeds: int, instances: int, sizes: dict) -> dict:
+    """:func:`gdir.robustness.robustness_report` of each group of ``envs`` with the same sizes,
+    merged in the order of ``envs`` (one group: the report itself); the global sizes on top."""
+    groups = {}
+    for env in envs:
+        groups.setdefault(sizes[env], []).append(env)
+    parts = [robustness_report(frame, {}, s, i, rows=rows(group)) for (s, i), group in groups.items()]
+    if len(parts) == 1:
+        return {**parts[0], "seeds": seeds, "instances": instances}
+    order = {env: k for k, env in enumerate(envs)}
+    skipped = {env: x for part in parts for env, x in part["skipped_instances"].items()}
+    return {
+        "seeds": seeds,
+        "instances": instances,
+        "reps": parts[0]["reps"],
+        "cells": sorted((e for p in parts for e in p["cells"]), key=lambda e: order[e["env"]]),
+        "skipped_instances": {env: skipped[env] for env in sorted(skipped, key=order.get)},
+        "improvements": sorted((r for p in parts for r in p["improvements"]), key=lambda r: order[r["env"]]),
+    }
+
+
+def beyond_report(frame, envs, seeds: int, instances: int, limits=None) -> dict:
+    """The robustness report of the beyond grid, with each environment's label, kind, BFS optimum,
+    instances and its own sizes (``seeds``, ``n_instances``: the global ones capped by ``limits``,
+    :func:`gdir.experiments.beyond_sizes`).  :class:`BeyondError` when a cell of the grid has no
+    result."""
     envs = list(dict.fromkeys(ex.extra_env(e) for e in envs))
+    sizes = ex.beyond_sizes(envs, seeds, instances, limits)
     root = frame["root"].iloc[0] if len(frame) else "results"
     frame = frame[frame["env_base"].astype(str).isin(envs)]  # the grid's rows only (the paper's are many)
-    missing = missing_cells(frame, envs, seeds, instances)
+    missing = missing_cells(frame, envs, seeds, instances, limits)
     if missing:
         raise BeyondError(
             f"{root}: {len(missing)} cell(s) of the beyond grid have no result (first: {missing[0]});"
             " run `snakemake -j2 beyond` again (a cell planned seed-invariant may draw random numbers now)"
         )
-    report = robustness_report(frame, {}, seeds, instances, rows=rows(envs))
+    report = _merged_report(frame, envs, seeds, instances, sizes)
     steps = dict(zip(frame["cell_id"], frame["steps_min"], strict=True))
     for e in report["cells"]:
         x = steps[ex.Cell(e["env"], e["agent"], e["replay"]).id]
@@ -90,7 +116,9 @@ def beyond_report(frame, envs, seeds: int, instances: int) -> dict:
             "label": env_label(e),
             "kind": registry.lookup_env(e)[0].kind,
             "optimum": optimum(e),
-            "instances": list(ex.instance_numbers(e, instances)),
+            "instances": list(ex.instance_numbers(e, sizes[e][1])),
+            "seeds": sizes[e][0],
+            "n_instances": sizes[e][1],
         }
         for e in envs
     ]
@@ -168,6 +196,24 @@ def _poi_rows(report, env: str, short: bool = False) -> list[list[str]]:
     return out
 
 
+def _capped(info, report) -> str:
+    """What an environment's own sizes are where they are below the grid's (config
+    ``beyond_limits``): ``trials 1-3``, ``3 instances``; empty where they are the grid's."""
+    parts = []
+    if info["seeds"] != report["seeds"]:
+        parts.append(f"trials 1-{info['seeds']}" if info["seeds"] else "no seeds")
+    if info["n_instances"] != report["instances"] and ex.has_instances(info["env"]):
+        parts.append(f"{info['n_instances']} instances")
+    return ", ".join(parts)
+
+
+def _capped_note(report) -> str:
+    """`` Fewer under config beyond_limits: Acrobot, trials 1-3, 3 instances.`` or empty."""
+    capped = [(info["label"], _capped(info, report)) for info in report["envs"]]
+    capped = [f"{label}, {what}" for label, what in capped if what]
+    return f" Fewer under config beyond_limits: {'; '.join(capped)}." if capped else ""
+
+
 def _env_line(info) -> str:
     kind = info["kind"]
     if info["optimum"] is not None:
@@ -180,6 +226,12 @@ def _env_line(info) -> str:
         skipped = [s for s in range(2, inst[-1] + 1) if s not in inst]
         where += (", skipping " + ", ".join(map(str, skipped)) if skipped else "") + ")"
     return f"{kind}; {opt}; {where}."
+
+
+def _capped_line(info, report) -> str:
+    """``Capped by config beyond_limits: trials 1-3, 3 instances.`` or empty."""
+    capped = _capped(info, report)
+    return f"Capped by config beyond_limits: {capped}." if capped else ""
 
 
 def render_md(report) -> str:
@@ -201,7 +253,7 @@ def render_md(report) -> str:
         f"({report['reps']} resamples, percentile method, fixed seeds). First solve run: an unsolved cell counts as "
         "the run budget; '-' at trial 0: unsolved. Solve rate: mean over seeds or instances. Min steps: trial 0's "
         "against the breadth-first optimum of the environment (none for an environment that is not a graph); IQM "
-        "over the cells that solved.",
+        "over the cells that solved." + _capped_note(report),
         "",
     ]
     if not report["envs"]:
@@ -209,7 +261,8 @@ def render_md(report) -> str:
         return "\n".join(out)
     for info in report["envs"]:
         env = info["env"]
-        out += [f"## {info['label']} (`{env}`)", "", _env_line(info), ""]
+        capped = _capped_line(info, report)
+        out += [f"## {info['label']} (`{env}`)", "", _env_line(info) + (f" {capped}" if capped else ""), ""]
         out += table(HEADER, [_row(e, info["optimum"]) for e in _cells_of(report, env)])
         poi = _poi_rows(report, env)
         if poi:
@@ -258,13 +311,15 @@ def render_tex(report) -> str:
     def rate(s) -> str:  # the mean only: the intervals are in the Markdown
         return f"{100 * s['solve_rate'].value:.0f}%" if isinstance(s, dict) else ""
 
-    def heading(info, columns: int) -> str:
+    def heading(info, columns: int) -> list[str]:  # a second row for an env's own sizes (the page's width)
         text = rf"\textbf{{{tex_escape(info['label'])}}}: {tex_escape(_env_line(info))}"
-        return rf"\multicolumn{{{columns}}}{{l}}{{{text}}} \\"
+        capped = _capped_line(info, report)
+        lines = [text] + ([tex_escape(capped)] if capped else [])
+        return [rf"\multicolumn{{{columns}}}{{l}}{{{line}}} \\" for line in lines]
 
     body, poi = [], []
     for k, info in enumerate(report["envs"]):
-        body += ([r"\midrule"] if k else []) + [heading(info, 9)]
+        body += ([r"\midrule"] if k else []) + heading(info, 9)
         for e in _cells_of(report, info["env"]):
             r = _row(e, info["optimum"])
             cells = [r[0].replace(" (no replay)", ", no rep."), r[1], r[2]]
@@ -272,14 +327,15 @@ def render_tex(report) -> str:
             body.append(row(cells))
         pairs = _poi_rows(report, info["env"], short=True)
         if pairs:
-            poi += ([r"\midrule"] if poi else []) + [heading(info, 3)]
+            poi += ([r"\midrule"] if poi else []) + heading(info, 3)
             poi += [row([p[0], *(re.sub(r" n=\d+$", "", x) for x in p[1:])]) for p in pairs]
     header = ["Agent", "Trial 0", "Steps/opt.", "Seeds", "IQM [95% CI]", "Solved", "Inst.", "IQM [95% CI]", "Solved"]
     out += longtable(
         "lrrrrrrrr",
         f"The paper's agents beyond it: first solve run over seeds (trials 1-{report['seeds']}) and over "
         f"{report['instances']} instances, IQM with a stratified-bootstrap 95\\% interval; Solved = mean solve "
-        "rate; unsolved = the run budget; inv. = seed-invariant; Steps/opt. = trial 0's min steps / BFS optimum.",
+        "rate; unsolved = the run budget; inv. = seed-invariant; Steps/opt. = trial 0's min steps / BFS optimum."
+        + tex_escape(_capped_note(report)),
         header,
         body,
     )
@@ -300,10 +356,12 @@ def main(args) -> int:
     from gdir.results import write_text_atomic
 
     envs = list(dict.fromkeys(ex.extra_env(e) for e in args.env))  # CellError: cli's one line
+    limits = dict(getattr(args, "limit", None) or [])  # --limit ENV=SxI: {env: {seeds, instances}}
     if envs:
         frame = load_frame(args.results)  # a missing or empty folder: cli's one line, nothing written
-        report = beyond_report(frame, envs, args.seeds, args.instances)
+        report = beyond_report(frame, envs, args.seeds, args.instances, limits)
     else:
+        ex.beyond_sizes(envs, args.seeds, args.instances, limits)  # a limit without its env: one line
         from gdir.robustness import REPS
 
         report = {

@@ -232,6 +232,16 @@ def cmd_robustness(args) -> int:
     return robustness_main(args)
 
 
+def _beyond_limit(text: str) -> tuple[str, dict]:
+    """``acrobot=3x3`` -> ``("acrobot", {"seeds": 3, "instances": 3})`` (``gdir beyond --limit``)."""
+    import re
+
+    m = re.fullmatch(r"([a-z0-9][a-z0-9-]*)=(\d+)x(\d+)", text)
+    if not m:
+        raise argparse.ArgumentTypeError(f"{text!r}: give ENV=SxI, e.g. acrobot=3x3 (seeds x instances)")
+    return m.group(1), {"seeds": int(m.group(2)), "instances": int(m.group(3))}
+
+
 def cmd_beyond(args) -> int:
     """The paper's agents on the extra environments: beyond.md, .tex and the figure (gdir/beyond.py)."""
     from gdir.beyond import BeyondError
@@ -345,6 +355,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--results", default="results")
     p.add_argument("--seeds", type=int, default=20, help="trials 1..SEEDS")
     p.add_argument("--instances", type=int, default=20, help="instances 2..INSTANCES+1")
+    p.add_argument(
+        "--limit",
+        action="append",
+        default=[],
+        type=_beyond_limit,
+        metavar="ENV=SxI",
+        help="cap ENV's seeds at S and instances at I (repeat; config beyond_limits)",
+    )
     p.add_argument("--out-md", default="paper_tables/beyond.md")
     p.add_argument("--out-tex", default="paper_tables/beyond.tex")
     p.add_argument("--png", help="write the figure here (PNG)")

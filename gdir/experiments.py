@@ -422,13 +422,41 @@ def robustness_cells(
     return _unique(cells)
 
 
+def beyond_sizes(envs, seeds: int, instances: int, limits=None) -> dict[str, tuple[int, int]]:
+    """``{env: (seeds, instances)}`` of the beyond grid: the global sizes, capped per environment by
+    ``limits`` (config ``beyond_limits``: ``{env: {"seeds": S, "instances": I}}``; each size is
+    min(global, limit); a limit of None lifts the cap).  :class:`CellError` naming a limited env id
+    that is not one of ``envs``, or a size that is not an integer >= 0."""
+    envs = [extra_env(e) for e in envs]
+    sizes = dict.fromkeys(envs, (seeds, instances))
+    for env, limit in (limits or {}).items():
+        if limit is None:
+            continue
+        if env not in sizes:
+            raise CellError(
+                f"beyond_limits names {env!r}, which is not in extra_envs [{', '.join(envs)}]:"
+                f" add it there or lift its limit (--config 'beyond_limits={{{env}: null}}')"
+            )
+        got = [limit.get(k) if isinstance(limit, dict) else None for k in ("seeds", "instances")]
+        if (
+            not isinstance(limit, dict)
+            or set(limit) - {"seeds", "instances"}
+            or not all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in got)
+        ):
+            raise CellError(f"beyond_limits[{env!r}] = {limit!r}: give {{seeds: S, instances: I}}, integers >= 0")
+        sizes[env] = (min(seeds, got[0]), min(instances, got[1]))
+    return sizes
+
+
 def beyond_cells(
-    envs, seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES
+    envs, seed_dependent, seeds: int = ROBUSTNESS_SEEDS, instances: int = ROBUSTNESS_INSTANCES, limits=None
 ) -> list[Cell]:
     """The beyond grid's variation of :func:`beyond_base_cells` (not the base cells): the seeds of
     the base cells for which ``seed_dependent(cell)`` holds, then the instance cells, as
-    :func:`robustness_cells` varies the paper's."""
+    :func:`robustness_cells` varies the paper's; each environment's sizes are
+    :func:`beyond_sizes` (``limits``: config ``beyond_limits``)."""
+    sizes = beyond_sizes(envs, seeds, instances, limits)
     base = beyond_base_cells(envs)
-    cells = [c for b in base if seed_dependent(b) for c in seed_cells(b, seeds)]
-    cells += [c for b in base for c in instance_cells(b, instances)]
+    cells = [c for b in base if seed_dependent(b) for c in seed_cells(b, sizes[b.env][0])]
+    cells += [c for b in base for c in instance_cells(b, sizes[b.env][1])]
     return _unique(cells)

@@ -117,3 +117,13 @@ def mann_whitney_two_sided(ours: list[float], paper: list[float]) -> tuple[float
         return u, 1.0
     z = (abs(u - n1 * n2 / 2) - 0.5) / sqrt(var)
     return u, min(1.0, erfc(z / sqrt(2)))
+
+
+def shipped_limits_lifted() -> str:
+    """``beyond_limits={acrobot: null}`` for ``snakemake --config``: the shipped config's caps on the
+    beyond grid lifted, for a run with other extra_envs (a limited env id must be one of them, and
+    ``--config`` merges into the shipped mapping rather than replacing it)."""
+    import yaml
+
+    shipped = yaml.safe_load((REPO / "workflow" / "config.yaml").read_text()).get("beyond_limits") or {}
+    return "beyond_limits={" + ", ".join(f"{e}: null" for e in shipped) + "}"

@@ -17,7 +17,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 import pytest
-from conftest import require_file, run_gdir
+from conftest import require_file, run_gdir, shipped_limits_lifted
 from synthetic import DRAWING, write_cells
 
 matplotlib.use("Agg")
@@ -208,35 +208,135 @@ def test_a_missing_folder_a_missing_cell_or_an_unknown_env_is_one_line(results, 
     assert not list(tmp_path.glob("b.*"))
 
 
-def test_the_latex_compiles(report, tmp_path):
+@pytest.mark.parametrize("limits", [None, "limited"])
+def test_the_latex_compiles(report, limited, tmp_path, limits):
     from test_latex import pdflatex
 
     tex = tmp_path / "beyond.tex"
-    tex.write_text(beyond.render_tex(report))
+    tex.write_text(beyond.render_tex(report if limits is None else limited))
     proc, log = pdflatex(tmp_path, [tex])
     errors = [ln for ln in log.splitlines() if ln.startswith("!")]
     assert proc.returncode == 0 and not errors, "\n".join(errors) or proc.stdout[-3000:]
     assert not [ln for ln in log.splitlines() if ln.startswith("Overfull \\hbox")]
 
 
+# --- per-environment caps (config beyond_limits, gdir beyond --limit) --------------------------
+
+LIMITS = {"unwalled-maze-30": {"seeds": 2, "instances": 1}}  # within the fixture's grid
+
+
+@pytest.fixture(scope="module")
+def limited(results):
+    return beyond.beyond_report(load_frame(results), ENVS, SEEDS, INSTANCES, LIMITS)
+
+
+def test_a_limit_shrinks_the_grid_of_its_env_only():
+    def by_env(cells):
+        return {env: {c.id for c in cells if c.env.startswith(env)} for env in ENVS}
+
+    def dependent(c):
+        return c.agent in DRAWING
+
+    full = by_env(ex.beyond_cells(ENVS, dependent, SEEDS, INSTANCES))
+    capped = by_env(ex.beyond_cells(ENVS, dependent, SEEDS, INSTANCES, LIMITS))
+    assert capped["walled-maze-30"] == full["walled-maze-30"]
+    base = [c for c in ex.beyond_base_cells(["unwalled-maze-30"])]
+    assert capped["unwalled-maze-30"] == {
+        c.id for b in base for c in (ex.seed_cells(b, 2) if dependent(b) else []) + ex.instance_cells(b, 1)
+    }
+    assert capped["unwalled-maze-30"] < full["unwalled-maze-30"]
+    # min(global, limit): a limit above the grid's sizes changes nothing; null lifts it
+    generous = {"unwalled-maze-30": {"seeds": 99, "instances": 99}, "walled-maze-30": None}
+    assert ex.beyond_cells(ENVS, dependent, SEEDS, INSTANCES, generous) == ex.beyond_cells(
+        ENVS, dependent, SEEDS, INSTANCES
+    )
+    assert ex.beyond_sizes(ENVS, SEEDS, INSTANCES, LIMITS) == {"walled-maze-30": (3, 3), "unwalled-maze-30": (2, 1)}
+
+
+def test_a_limit_on_an_env_not_in_extra_envs_or_a_bad_size_is_one_line():
+    with pytest.raises(ex.CellError) as err:
+        ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"acrobot": {"seeds": 3, "instances": 3}})
+    assert str(err.value).startswith(
+        "beyond_limits names 'acrobot', which is not in extra_envs [walled-maze-30, unwalled-maze-30]"
+    )
+    for bad in ({"seeds": -1, "instances": 1}, {"seeds": 1}, {"seeds": 1, "instances": 1, "runs": 2}, 3):
+        with pytest.raises(ex.CellError, match=r"^beyond_limits\['walled-maze-30'\] = .*integers >= 0$"):
+            ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"walled-maze-30": bad})
+
+
+def test_the_report_states_each_capped_envs_own_sizes(limited):
+    walled, unwalled = limited["envs"]
+    assert (walled["seeds"], walled["n_instances"]) == (SEEDS, INSTANCES)
+    assert (unwalled["seeds"], unwalled["n_instances"]) == (2, 1)
+    assert unwalled["instances"] == list(ex.instance_numbers("unwalled-maze-30", 1))
+    rows = {(e["env"], e["agent"], e["replay"]): e for e in limited["cells"]}
+    assert rows[("unwalled-maze-30", "go-explore-gdir", True)]["seeds"]["n"] == 2
+    assert rows[("unwalled-maze-30", "go-explore-gdir", True)]["instances"]["n"] == 1
+    assert rows[("walled-maze-30", "go-explore-gdir", True)]["seeds"]["n"] == SEEDS
+    assert [(e["env"], e["agent"], e["replay"]) for e in limited["cells"]] == [
+        (c.env, c.agent, c.replay) for c in ex.beyond_base_cells(ENVS)
+    ]
+    assert {r["env"] for r in limited["improvements"]} == set(ENVS)
+    pair = next(r for r in limited["improvements"] if r["env"] == "unwalled-maze-30" and r["kind"] == "GDIR")
+    assert pair["seeds"].n == 2 and pair["instances"].n == 1
+    md, tex = beyond.render_md(limited), beyond.render_tex(limited)
+    unwalled_md = md.split("## " + unwalled["label"])[1]
+    assert "Capped by config beyond_limits: trials 1-2, 1 instances." in unwalled_md
+    assert "Capped" not in md.split("## " + unwalled["label"])[0].split("## " + walled["label"])[1]
+    assert f"Fewer under config beyond_limits: {unwalled['label']}, trials 1-2, 1 instances." in md
+    assert tex.count("Capped by config beyond\\_limits: trials 1-2, 1 instances.") == 2  # both tables' headings
+    assert "Fewer under config beyond\\_limits" in tex
+    from gdir.figures.beyond import beyond_figure
+
+    titles = [ax.get_title() for ax in beyond_figure(limited).axes if ax.get_visible()]
+    assert titles == [walled["label"], f"{unwalled['label']} (trials 1-2, 1 instances)"]
+
+
+def test_without_limits_the_output_is_unchanged(results, report):
+    frame = load_frame(results)
+    same = [
+        report,
+        beyond.beyond_report(frame, ENVS, SEEDS, INSTANCES, {}),
+        beyond.beyond_report(frame, ENVS, SEEDS, INSTANCES, {"walled-maze-30": {"seeds": 5, "instances": 9}}),
+    ]
+    for r in same:
+        assert beyond.render_md(r) == beyond.render_md(report) and beyond.render_tex(r) == beyond.render_tex(report)
+    assert "beyond_limits" not in beyond.render_md(report) and "beyond\\_limits" not in beyond.render_tex(report)
+
+
+def test_gdir_beyond_limit_option(results, limited, tmp_path):
+    args = ["--results", str(results), "--seeds", str(SEEDS), "--instances", str(INSTANCES), "--out-md", "b.md"]
+    envs = [x for e in ENVS for x in ("--env", e)]
+    out = run_gdir("beyond", *envs, *args, "--limit", "unwalled-maze-30=2x1", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "b.md").read_text() == beyond.render_md(limited)
+    out = run_gdir("beyond", *envs, *args, "--limit", "acrobot=3x3", cwd=tmp_path)
+    assert out.returncode == 2 and len(out.stderr.splitlines()) == 1 and "'acrobot', which is not in" in out.stderr
+    out = run_gdir("beyond", *envs, *args, "--limit", "acrobot=3", cwd=tmp_path)
+    assert out.returncode == 2 and "give ENV=SxI" in out.stderr
+
+
 # --- the workflow ---------------------------------------------------------------------------
 
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+
+
 CONFIG = [
     "--config",
     f"extra_envs=[{', '.join(ENVS)}]",
     f"robustness_seeds={SEEDS}",
     f"robustness_instances={INSTANCES}",
+    shipped_limits_lifted(),
 ]
 
 
-def _snakemake(cwd: Path, *args: str) -> str:
+def _snakemake(cwd: Path, *args: str, ok: bool = True) -> str:
     env = {"PYTHONPATH": str(cwd), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin", "HOME": str(cwd)}
     proc = subprocess.run(
         [SNAKEMAKE, "-c1", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600, check=False
     )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return proc.stdout
+    assert (proc.returncode == 0) == ok, proc.stdout + proc.stderr
+    return proc.stdout if ok else proc.stdout + proc.stderr
 
 
 def _jobs(text: str) -> dict[str, int]:
@@ -269,6 +369,19 @@ def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_noth
     assert _shard_cells(tmp_path, text) == {c.id for c in base + every}
     jobs = _jobs(text)
     assert "cell" not in jobs and jobs["beyond_outputs"] == 1 and jobs["beyond"] == 1 and jobs["shard"] >= 2
+    # A limit on one env (config beyond_limits): its seeds and instances shrink, the other's don't;
+    # the render gets it as --limit.  A limit on an env not in extra_envs stops planning in one line.
+    limit = "beyond_limits={unwalled-maze-30: {seeds: 1, instances: 2}}"
+    text = _snakemake(tmp_path, "-n", "-p", "beyond", *CONFIG, limit)
+    capped = ex.beyond_cells(ENVS, lambda c: True, SEEDS, INSTANCES, {"unwalled-maze-30": {"seeds": 1, "instances": 2}})
+    assert _shard_cells(tmp_path, text) == {c.id for c in base + capped}
+    third = f"unwalled-maze-30-l{ex.instance_numbers('unwalled-maze-30', INSTANCES)[2]}"
+    assert {c.id for c in every} - {c.id for c in capped} == {
+        c.id for c in every if c.env.startswith("unwalled-maze-30") and (c.trial > 1 or c.env == third)
+    }
+    assert " --limit unwalled-maze-30=1x2 " in text
+    text = _snakemake(tmp_path, "-n", "beyond", "--config", f"extra_envs=[{ENVS[0]}]", limit, ok=False)
+    assert "beyond_limits names 'unwalled-maze-30', which is not in extra_envs [walled-maze-30]" in text
     # Trial 0 present: the seeds of the cells that drew random numbers, and the instances.
     write_cells(tmp_path / "results", base)
     text = _snakemake(tmp_path, "-n", "beyond", *CONFIG)
@@ -284,7 +397,7 @@ def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_noth
     assert (tmp_path / "paper_tables" / "code-hash" / "beyond").read_text().strip()
     assert _jobs(_snakemake(tmp_path, "-n", "beyond", *CONFIG)) == {}
     # Without extra envs: no cell, an empty report.
-    text = _snakemake(tmp_path, "-n", "beyond", "--forcerun", "beyond_outputs")
+    text = _snakemake(tmp_path, "-n", "beyond", "--forcerun", "beyond_outputs", "--config", "extra_envs=[]", CONFIG[-1])
     assert _jobs(text) == {"beyond_outputs": 1, "beyond": 1}
     # The same results rendered again give the same bytes.
     (tmp_path / "paper_tables" / "beyond.md").unlink()

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from gdir import registry
+from gdir.beyond import _capped
 from gdir.figures.plots import _grid, _legend_below, _plain_log, agent_colour, agent_label, env_label
 
 #: (report key, x offset, marker) of the two variations.
@@ -42,6 +43,7 @@ def beyond_figure(report: dict) -> Figure:
         )
         axes[0].set_axis_off()
     twins = {n for _, n in registry.gdir_twins()}  # the twins without GDIR
+    capped_any = any(_capped(info, report) for info in infos)
     for ax, info in zip(axes, infos, strict=False):
         entries = [e for e in report["cells"] if e["env"] == info["env"]]
         for i, e in enumerate(entries):
@@ -69,7 +71,8 @@ def beyond_figure(report: dict) -> Figure:
         _plain_log(ax)
         ax.set_ylim(0.8, budget * 1.3)
         ax.set_ylabel("first solve run (IQM)")
-        ax.set_title(env_label(info["env"]), fontsize="medium")
+        capped = _capped(info, report)  # config beyond_limits
+        ax.set_title(env_label(info["env"]) + (f" ({capped})" if capped else ""), fontsize="medium")
     handles = [
         Line2D([], [], color="0.3", marker="o", ls="none", label="over agent seeds (95% CI)"),
         Line2D([], [], color="0.3", marker="s", ls="none", label="over environment instances (95% CI)"),
@@ -79,7 +82,7 @@ def beyond_figure(report: dict) -> Figure:
     ]
     fig.suptitle(
         f"Beyond the paper: first solve run over {report['seeds']} seeds and {report['instances']} "
-        "instances (unsolved = the run budget)"
+        "instances (unsolved = the run budget)" + ("; fewer where a panel says" if capped_any else "")
     )
     _legend_below(fig, handles, ncol=3)
     return fig

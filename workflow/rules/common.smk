@@ -12,6 +12,10 @@ FIDELITY = Fidelity.parse(config["fidelity"]).name
 #: (entry-point group gdir.envs).  Looked up now, so that a typo stops the workflow with the
 #: closest valid names.
 EXTRA_ENVS = [ex.extra_env(e) for e in config.get("extra_envs", [])]
+#: Per-environment caps on the beyond grid's seeds and instances (config `beyond_limits`),
+#: checked now: a limited env id that is not in extra_envs stops the workflow in one line.
+BEYOND_LIMITS = config.get("beyond_limits", {})
+ex.beyond_sizes(EXTRA_ENVS, config["robustness_seeds"], config["robustness_instances"], BEYOND_LIMITS)
 RUNS = config["runs"]
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
 TAG = "" if DEFAULT else f"-{FIDELITY.replace(':', '_').replace(',', '+')}-r{RUNS}"
@@ -278,10 +282,14 @@ def seed_dependent_beyond_cells():
 
 
 def beyond_grid():
-    """The beyond grid's seeds and instances (not its base cells)."""
+    """The beyond grid's seeds and instances (not its base cells), capped per env by beyond_limits."""
     dependent = seed_dependent_beyond_cells()
     return ex.beyond_cells(
-        EXTRA_ENVS, lambda c: c.id in dependent, config["robustness_seeds"], config["robustness_instances"]
+        EXTRA_ENVS,
+        lambda c: c.id in dependent,
+        config["robustness_seeds"],
+        config["robustness_instances"],
+        config.get("beyond_limits", {}),
     )
 
 

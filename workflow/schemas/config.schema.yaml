@@ -29,6 +29,19 @@ properties:
     items: {type: string, pattern: "^[a-z0-9]+(-[a-z0-9]+)*$"}
     uniqueItems: true
     default: []
+  beyond_limits:
+    description: per extra env id, caps on the beyond grid's seeds and instances (null lifts the cap)
+    type: object
+    additionalProperties:
+      oneOf:
+        - type: "null"
+        - type: object
+          properties:
+            seeds: {type: integer, minimum: 0}
+            instances: {type: integer, minimum: 0}
+          required: [seeds, instances]
+          additionalProperties: false
+    default: {}
   shard_seconds:
     type: number
     exclusiveMinimum: 0
