@@ -309,9 +309,13 @@ def test_figures_under_clean_fidelity_read_and_write_beside_its_results(project)
     figure_jobs = [
         j for j in jobs if j["rule"].startswith("figure_") or j["rule"] in ("maze_paths", "table_html", "page_html")
     ]
+    import yaml
+
+    beyond = bool(yaml.safe_load((ROOT / "workflow" / "config.yaml").read_text()).get("extra_envs"))
     assert (
-        len(figure_jobs) == 2 * 6 + 4 + 5 + 39 + 2
-    )  # paths and mazes, runs figures, the others, table and audit pages
+        len(figure_jobs) == 2 * 6 + 4 + 5 + 39 + 2 + beyond
+    )  # paths and mazes, runs figures, the others, table and audit pages, the shipped extra_envs' beyond page
+    assert [j["rule"] for j in jobs].count("beyond_outputs") == beyond  # its outputs: beside the clean results
     for job in jobs:
         for out in job["output"]:
             assert not out.startswith(("paper_figures/", "paper_tables/", "results/")), job

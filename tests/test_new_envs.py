@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REPO, checkout_env
+from conftest import REPO, checkout_env, shipped_limits_lifted
 from test_envs import reachable, snapshot
 
 from gdir import registry
@@ -474,7 +474,7 @@ def test_the_workflow_with_the_new_envs_plans_no_paper_cell(entry_point_site, tm
             "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin",
         }
         env["HOME"] = str(project)
-        args = [SNAKEMAKE, "-n", "all"] + (["--config", f"extra_envs=[{','.join(extra)}]"] if extra else [])
+        args = [SNAKEMAKE, "-n", "all", "--config", f"extra_envs=[{','.join(extra)}]", shipped_limits_lifted()]
         out = subprocess.run(args, cwd=project, capture_output=True, text=True, env=env, timeout=900)
         assert out.returncode == 0, out.stdout + out.stderr
         return _planned_cells(out.stdout + out.stderr, project)

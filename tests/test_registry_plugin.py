@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import REPO, checkout_env
+from conftest import REPO, checkout_env, shipped_limits_lifted
 
 PLUGIN = Path(__file__).resolve().parent / "byo_pkg"
 ENV = "corridor-10"
@@ -194,7 +194,7 @@ def test_a_registration_plans_no_paper_cell(site, tmp_path):
         args = [SNAKEMAKE, "-n", "all"]
         if with_plugin:
             env["PYTHONPATH"] += ":" + str(site)
-            args += ["--config", f"extra_envs=[{ENV}]"]
+            args += ["--config", f"extra_envs=[{ENV}]", shipped_limits_lifted()]  # the shipped caps: not ENV's
         out = subprocess.run(args, cwd=project, capture_output=True, text=True, env=env, timeout=600)
         assert out.returncode == 0, out.stdout + out.stderr
         return _planned_cells(out.stdout + out.stderr, project)

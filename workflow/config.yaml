@@ -20,4 +20,10 @@ compute_ppo: false
 # including a plugin's (entry-point group `gdir.envs`; `gdir envs` lists them), e.g.
 # [walled-maze-30, hanoi-4].  They get every agent row of the paper that applies, with the
 # robustness grid's seeds and instances; no paper cell, table or check changes.
-extra_envs: []
+extra_envs: [minigrid-doorkey-8x8, minigrid-fourrooms, minigrid-multiroom-n4-s5, frozenlake-8x8, acrobot]
+# Per extra env id, caps on those seeds and instances: the env's grid uses
+# min(robustness_seeds, seeds) and min(robustness_instances, instances); a limited id must be in
+# extra_envs (`--config 'beyond_limits={acrobot: null}'` lifts a cap, e.g. with other extra_envs).
+# Acrobot: its cells are costly (measured ~16 s per cell in `gdir run-many`, 4.8-42 s by agent;
+# its full 20-seed, 20-instance grid would be ~2.3 CPU-hours), the discrete envs' ~0.1 s.
+beyond_limits: {acrobot: {seeds: 3, instances: 3}}
