@@ -425,18 +425,15 @@ def robustness_cells(
 def beyond_sizes(envs, seeds: int, instances: int, limits=None) -> dict[str, tuple[int, int]]:
     """``{env: (seeds, instances)}`` of the beyond grid: the global sizes, capped per environment by
     ``limits`` (config ``beyond_limits``: ``{env: {"seeds": S, "instances": I}}``; each size is
-    min(global, limit); a limit of None lifts the cap).  :class:`CellError` naming a limited env id
-    that is not one of ``envs``, or a size that is not an integer >= 0."""
+    min(global, limit); a limit of None lifts the cap; a limit on a registered env that is not one of
+    ``envs`` is checked and has no effect).  :class:`CellError` naming an unknown limited env id
+    (with the closest valid names) or a size that is not an integer >= 0."""
     envs = [extra_env(e) for e in envs]
     sizes = dict.fromkeys(envs, (seeds, instances))
     for env, limit in (limits or {}).items():
+        extra_env(env)  # an unknown or suffixed id: one line with the closest valid names
         if limit is None:
             continue
-        if env not in sizes:
-            raise CellError(
-                f"beyond_limits names {env!r}, which is not in extra_envs [{', '.join(envs)}]:"
-                f" add it there or lift its limit (--config 'beyond_limits={{{env}: null}}')"
-            )
         got = [limit.get(k) if isinstance(limit, dict) else None for k in ("seeds", "instances")]
         if (
             not isinstance(limit, dict)
@@ -444,6 +441,8 @@ def beyond_sizes(envs, seeds: int, instances: int, limits=None) -> dict[str, tup
             or not all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in got)
         ):
             raise CellError(f"beyond_limits[{env!r}] = {limit!r}: give {{seeds: S, instances: I}}, integers >= 0")
+        if env not in sizes:
+            continue  # a cap on an env this run does not list (the shipped Acrobot cap under other extra_envs)
         sizes[env] = (min(seeds, got[0]), min(instances, got[1]))
     return sizes
 

@@ -253,12 +253,15 @@ def test_a_limit_shrinks_the_grid_of_its_env_only():
     assert ex.beyond_sizes(ENVS, SEEDS, INSTANCES, LIMITS) == {"walled-maze-30": (3, 3), "unwalled-maze-30": (2, 1)}
 
 
-def test_a_limit_on_an_env_not_in_extra_envs_or_a_bad_size_is_one_line():
-    with pytest.raises(ex.CellError) as err:
-        ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"acrobot": {"seeds": 3, "instances": 3}})
-    assert str(err.value).startswith(
-        "beyond_limits names 'acrobot', which is not in extra_envs [walled-maze-30, unwalled-maze-30]"
+def test_a_limit_on_an_unknown_env_or_a_bad_size_is_one_line_and_on_an_unlisted_env_no_effect():
+    # The shipped cap on Acrobot does not stop a run of other extra envs (README: corridor-10).
+    assert ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"acrobot": {"seeds": 3, "instances": 3}}) == dict.fromkeys(
+        ENVS, (SEEDS, INSTANCES)
     )
+    with pytest.raises(ex.CellError, match=r"^unknown env 'acrobat'; closest: acrobot"):
+        ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"acrobat": {"seeds": 3, "instances": 3}})
+    with pytest.raises(ex.CellError, match=r"^beyond_limits\['acrobot'\] = .*integers >= 0$"):
+        ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"acrobot": {"seeds": -3, "instances": 3}})
     for bad in ({"seeds": -1, "instances": 1}, {"seeds": 1}, {"seeds": 1, "instances": 1, "runs": 2}, 3):
         with pytest.raises(ex.CellError, match=r"^beyond_limits\['walled-maze-30'\] = .*integers >= 0$"):
             ex.beyond_sizes(ENVS, SEEDS, INSTANCES, {"walled-maze-30": bad})
@@ -310,8 +313,10 @@ def test_gdir_beyond_limit_option(results, limited, tmp_path):
     out = run_gdir("beyond", *envs, *args, "--limit", "unwalled-maze-30=2x1", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "b.md").read_text() == beyond.render_md(limited)
-    out = run_gdir("beyond", *envs, *args, "--limit", "acrobot=3x3", cwd=tmp_path)
-    assert out.returncode == 2 and len(out.stderr.splitlines()) == 1 and "'acrobot', which is not in" in out.stderr
+    out = run_gdir("beyond", *envs, *args, "--limit", "acrobot=3x3", cwd=tmp_path)  # not listed: no effect
+    assert out.returncode == 0, out.stderr
+    out = run_gdir("beyond", *envs, *args, "--limit", "acrobat=3x3", cwd=tmp_path)
+    assert out.returncode == 2 and len(out.stderr.splitlines()) == 1 and "unknown env 'acrobat'" in out.stderr
     out = run_gdir("beyond", *envs, *args, "--limit", "acrobot=3", cwd=tmp_path)
     assert out.returncode == 2 and "give ENV=SxI" in out.stderr
 
@@ -370,7 +375,7 @@ def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_noth
     jobs = _jobs(text)
     assert "cell" not in jobs and jobs["beyond_outputs"] == 1 and jobs["beyond"] == 1 and jobs["shard"] >= 2
     # A limit on one env (config beyond_limits): its seeds and instances shrink, the other's don't;
-    # the render gets it as --limit.  A limit on an env not in extra_envs stops planning in one line.
+    # the render gets it as --limit.  A limit on an unknown env id stops planning in one line.
     limit = "beyond_limits={unwalled-maze-30: {seeds: 1, instances: 2}}"
     text = _snakemake(tmp_path, "-n", "-p", "beyond", *CONFIG, limit)
     capped = ex.beyond_cells(ENVS, lambda c: True, SEEDS, INSTANCES, {"unwalled-maze-30": {"seeds": 1, "instances": 2}})
@@ -380,8 +385,9 @@ def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_noth
         c.id for c in every if c.env.startswith("unwalled-maze-30") and (c.trial > 1 or c.env == third)
     }
     assert " --limit unwalled-maze-30=1x2 " in text
-    text = _snakemake(tmp_path, "-n", "beyond", "--config", f"extra_envs=[{ENVS[0]}]", limit, ok=False)
-    assert "beyond_limits names 'unwalled-maze-30', which is not in extra_envs [walled-maze-30]" in text
+    bogus = "beyond_limits={unwalled-maze-3o: {seeds: 1, instances: 2}}"
+    text = _snakemake(tmp_path, "-n", "beyond", "--config", f"extra_envs=[{ENVS[0]}]", bogus, ok=False)
+    assert "unknown env 'unwalled-maze-3o'; closest: unwalled-maze-" in text
     # Trial 0 present: the seeds of the cells that drew random numbers, and the instances.
     write_cells(tmp_path / "results", base)
     text = _snakemake(tmp_path, "-n", "beyond", *CONFIG)

@@ -22,8 +22,8 @@ compute_ppo: false
 # robustness grid's seeds and instances; no paper cell, table or check changes.
 extra_envs: [minigrid-doorkey-8x8, minigrid-fourrooms, minigrid-multiroom-n4-s5, frozenlake-8x8, acrobot]
 # Per extra env id, caps on those seeds and instances: the env's grid uses
-# min(robustness_seeds, seeds) and min(robustness_instances, instances); a limited id must be in
-# extra_envs (`--config 'beyond_limits={acrobot: null}'` lifts a cap, e.g. with other extra_envs).
+# min(robustness_seeds, seeds) and min(robustness_instances, instances); a cap on an env not in
+# extra_envs has no effect (an unknown id is an error); `--config 'beyond_limits={acrobot: null}'` lifts one.
 # Acrobot: its cells are costly (measured ~16 s per cell in `gdir run-many`, 4.8-42 s by agent;
 # its full 20-seed, 20-instance grid would be ~2.3 CPU-hours), the discrete envs' ~0.1 s.
 beyond_limits: {acrobot: {seeds: 3, instances: 3}}

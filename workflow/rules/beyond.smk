@@ -1,14 +1,14 @@
 # The paper's agents on environments it never tried (issue 15): outside `all`.
 #
 #   snakemake -j2 beyond
-#   snakemake -j2 beyond --config 'extra_envs=[walled-maze-30, corridor-10]' 'beyond_limits={acrobot: null}'
+#   snakemake -j2 beyond --config 'extra_envs=[walled-maze-30, corridor-10]'
 #
 # For each env id of config `extra_envs` (any registered family, a plugin's included), trial 0 of
 # every agent row of the paper's per-agent tables that applies (gdir.experiments.beyond_base_cells),
 # the seeds 1..robustness_seeds of those whose trial 0 draws random numbers, and trial 0 on
 # instances 2..robustness_instances+1 where the environment has them (gdir.experiments.beyond_cells),
 # each capped per env id by config `beyond_limits` (the shipped config caps Acrobot's, for its cost;
-# a limited id must be in extra_envs, and `--config` merges mappings, hence the null above).
+# a cap on an env a run does not list has no effect; `beyond_limits={acrobot: null}` lifts it).
 # The grid is planned in one pass from the trial-0 results present, as the robustness grid is
 # (common.smk seed_dependent_beyond_cells), and the missing cells are computed in shards (rule
 # shard, reader `beyond` of the planner).  `gdir beyond` renders paper_tables/beyond.{md,tex} and
