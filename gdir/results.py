@@ -20,15 +20,6 @@ from pathlib import Path
 
 from gdir.summary import SCHEMA, SUMMARY_KEYS, summarise  # noqa: F401  (re-exported)
 
-#: Commits whose PPO sets were computed before results recorded ``provenance.code_hash``
-#: (it arrived in 624705e): their files are accepted without one.  Nothing newer is.
-PRE_CODE_HASH_COMMITS = frozenset(
-    {
-        "2835a8733c4d55b69efffb819f9a15f58ad5495d",
-        "579487dfc77a7585002995da5c5fde2150ca3144",
-        "334d2feb74b9af704b423677a92b29ce441d72a3",
-    }
-)
 #: Summary keys beyond :data:`SUMMARY_KEYS`: PPO sets record the run budget they stopped within.
 EXTRA_SUMMARY_KEYS = {"runs_budget"}
 
@@ -178,8 +169,6 @@ def validate_result(data, expect_cell: str | None = None) -> None:
         raise _Fail("cell.runs", f"{runs} but runs_detail has {len(records)} runs")
 
     prov = _need(data, "provenance", "", lambda v: isinstance(v, dict), "an object")
-    if prov.get("code_hash") is None and prov.get("git_commit") in PRE_CODE_HASH_COMMITS:
-        return
     _need(
         prov,
         "code_hash",

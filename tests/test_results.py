@@ -19,7 +19,7 @@ from conftest import run_gdir
 from synthetic import result_doc, write_result
 
 from gdir import experiments as ex
-from gdir.results import PRE_CODE_HASH_COMMITS, ResultError, load_result, result_path
+from gdir.results import ResultError, load_result, result_path
 from gdir.summary import summarise
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -160,22 +160,23 @@ def test_summary_must_follow_from_the_runs_even_when_both_change_printed_values(
     validate_result(doc, CID)  # consistent again: no error
 
 
-def test_pre_code_hash_ppo_sets_load_and_nothing_else_does(tmp_path):
-    legacy = sorted(PRE_CODE_HASH_COMMITS)[0]
+def test_a_ppo_set_without_a_code_hash_does_not_load_whatever_its_commit(tmp_path):
+    """No exempt commits: the 44 PPO sets that once carried none were recomputed (issue 16)."""
     cell = ex.parse_cell("cartpole-50/ppo-discrete/no-replay/trial-4")
     records = [{"solved": False, "steps": 50, "memory": None, "eval_reward": 0.0}] * 2 + [
         {"solved": True, "steps": 50, "memory": None, "eval_reward": 1.0}
     ]
     doc = result_doc(cell, records, runs=100)
     doc["summary"]["runs_budget"] = 100
-    doc["provenance"] = {"git_commit": legacy}
     path = tmp_path / "set.json"
+    for legacy in ("2835a8733c4d55b69efffb819f9a15f58ad5495d", "f" * 40):
+        doc["provenance"] = {"git_commit": legacy}
+        path.write_text(json.dumps(doc))
+        with pytest.raises(ResultError, match=r"field 'provenance.code_hash': missing"):
+            load_result(path, cell.id)
+    doc["provenance"] = {"code_hash": "0123456789abcdef"}
     path.write_text(json.dumps(doc))
     assert load_result(path, cell.id)["summary"]["first_solve_run"] == 3
-    doc["provenance"] = {"git_commit": "f" * 40}
-    path.write_text(json.dumps(doc))
-    with pytest.raises(ResultError, match=r"field 'provenance.code_hash': missing"):
-        load_result(path, cell.id)
     doc["provenance"] = {"code_hash": "0123456789abcdef"}
     doc["summary"]["runs_budget"] = 2  # fewer than the runs it holds
     path.write_text(json.dumps(doc))
@@ -441,21 +442,6 @@ def test_load_result_takes_a_string_path(tmp_path):
     path = tmp_path / "r.json"
     path.write_text(json.dumps(committed()))
     assert load_result(str(path), CID) == committed()
-
-
-def test_a_legacy_commit_does_not_excuse_a_bad_code_hash(tmp_path):
-    """Only a missing (or null) code hash is excused for the pre-code-hash commits."""
-    doc = committed()
-    doc["provenance"]["git_commit"] = sorted(PRE_CODE_HASH_COMMITS)[0]
-    doc["provenance"]["code_hash"] = "zz"
-    path = tmp_path / "r.json"
-    path.write_text(json.dumps(doc))
-    with pytest.raises(ResultError) as info:
-        load_result(path, CID)
-    assert str(info.value) == f"{path}: field 'provenance.code_hash': expected 16 hex digits, got str 'zz'"
-    del doc["provenance"]["code_hash"]
-    path.write_text(json.dumps(doc))
-    assert load_result(path, CID)["provenance"]["git_commit"] in PRE_CODE_HASH_COMMITS
 
 
 def test_summary_and_json_messages_to_the_character(tmp_path):
