@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from gdir import experiments as ex
 from gdir import registry
-from gdir.robustness import Estimate, _est, _fmt, _poi, robustness_report
+from gdir.robustness import Estimate, _est, _fmt, _poi, poi_seeds, robustness_report
 
 
 class BeyondError(ValueError):
@@ -192,7 +192,7 @@ def _poi_rows(report, env: str, short: bool = False) -> list[list[str]]:
             what += "" if r["replay"] else (", no rep." if short else " (no replay)")
         else:
             what = f"{registry.agent_label(r['x'])}: replay over none"
-        out.append([what, _poi(r["seeds"]), _poi(r["instances"])])
+        out.append([what, poi_seeds(r), _poi(r["instances"])])
     return out
 
 

@@ -301,7 +301,14 @@ def improvements(frame, seeds: int, instances: int, rows=None) -> list[dict]:
         va = variation(frame, ca, seeds, instances)
         vb = variation(frame, cb, seeds, instances)
         rec = {"kind": kind, "env": env, "replay": replay, "x": a, "y": b}
+        if va[1] and vb[1]:
+            # Both trial-0 results drew no random number: their seeds are one comparison repeated,
+            # not a sample (an interval over copies would claim a certainty no run measured).
+            rec["seeds_invariant"] = [int(va[0]["first_solve_run_budget"]), int(vb[0]["first_solve_run_budget"])]
         for axis, pos in (("seeds", 2), ("instances", 3)):
+            if axis == "seeds" and "seeds_invariant" in rec:
+                rec[axis] = None
+                continue
             sa, sb = va[pos], vb[pos]
             n = min(len(sa), len(sb)) if sa is not None and sb is not None else 0
             xa, xb = _score_column(sa, n), _score_column(sb, n)
@@ -422,8 +429,17 @@ def _improvement_rows(report) -> list[list[str]]:
             what, agent = "GDIR over none", f"{r['y']}" + ("" if r["replay"] else " (no replay)")
         else:
             what, agent = "replay over none", r["x"]
-        rows.append([what, r["env"], agent, _poi(r["seeds"]), _poi(r["instances"])])
+        rows.append([what, r["env"], agent, poi_seeds(r), _poi(r["instances"])])
     return rows
+
+
+def poi_seeds(r: dict) -> str:
+    """An improvement's seeds column: the probability with its interval, or for two seed-invariant
+    cells their one comparison (first solve runs, unsolved = the run budget)."""
+    if "seeds_invariant" in r:
+        x, y = r["seeds_invariant"]
+        return f"seed-invariant: {x} vs {y}"
+    return _poi(r["seeds"])
 
 
 def _poi(e: Estimate | None) -> str:

@@ -413,6 +413,19 @@ def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_noth
 
 def test_a_twin_pair_has_a_probability_of_improvement_in_both_axes(report):
     both = [r for r in report["improvements"] if r["env"] == "unwalled-maze-30" and r["kind"] == "GDIR"]
-    assert both and all(r["seeds"] is not None and r["instances"] is not None for r in both)
-    assert all(0.0 <= r["seeds"].lo <= r["seeds"].value <= r["seeds"].hi <= 1.0 for r in both)
+    invariant = {(e["agent"], e["replay"]): e for e in report["cells"] if e["env"] == "unwalled-maze-30"}
+    assert both and all(r["instances"] is not None for r in both)
     assert np.isfinite([r["instances"].value for r in both]).all()
+    sampled = [
+        r
+        for r in both
+        if not (invariant[r["x"], r["replay"]]["seed_invariant"] and invariant[r["y"], r["replay"]]["seed_invariant"])
+    ]
+    assert sampled and all(0.0 <= r["seeds"].lo <= r["seeds"].value <= r["seeds"].hi <= 1.0 for r in sampled)
+    # Two seed-invariant cells: their seeds are one comparison, reported as such, never as an interval.
+    one = [r for r in both if r not in sampled]
+    assert one, "the fixture has a seed-invariant twin pair"
+    for r in one:
+        x, y = invariant[r["x"], r["replay"]]["ours"], invariant[r["y"], r["replay"]]["ours"]
+        assert r["seeds"] is None and r["seeds_invariant"] == [x, y]
+        assert beyond.poi_seeds(r) == f"seed-invariant: {x} vs {y}"

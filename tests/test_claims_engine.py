@@ -173,3 +173,20 @@ def test_claims_are_in_the_papers_order():
 
     order = [SECTIONS.index(c.section) for c in cl.claims()]
     assert order == sorted(order)
+
+
+def test_seed_scores_of_seed_invariant_cells_are_not_a_sample():
+    """Two seed-invariant cells give one comparison, not a sample over seeds: no seed scores (and
+    so no interval); one side with seed runs is a sample; instances are untouched."""
+    from gdir.claims.engine import Comparison
+    from gdir.claims.stats import scores
+
+    a, b, c = ("e", "x", True), ("e", "y", True), ("e", "z", True)
+    seeds = {a: {0: 1.0}, b: {0: 2.0}, c: {0: 3.0, 1: 5.0, 2: 4.0}}
+    tables = {"seeds": (seeds, {a: 1.0, b: 2.0}), "instances": ({a: {2: 1.0, 3: 2.0}, b: {2: 2.0, 3: 2.0}}, {})}
+    assert scores(tables, Comparison("inv", ((a, b),)), "seeds") is None
+    x, y, runs, tasks = scores(tables, Comparison("mixed", ((a, c),)), "seeds")
+    assert runs == (3, 3) and tasks == 1 and (-x[:, 0]).tolist() == [1.0] * 3 and (-y[:, 0]).tolist() == [3, 5, 4]
+    # (gdir.robustness.improvements reports such a pair as its one comparison: tests/test_beyond.py)
+    x, y, runs, _ = scores(tables, Comparison("inv", ((a, b),)), "instances")
+    assert runs == (2, 2) and (-x[:, 0]).tolist() == [1.0, 2.0]
