@@ -294,7 +294,7 @@ def run_tests(scratch: Path, tests: list[str], timeout: float) -> tuple[str, flo
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, 1)
             os.dup2(devnull, 2)
-            code = pytest.main(["-x", "-q", "-p", "no:cacheprovider", *[str(scratch / t) for t in tests]])
+            code = pytest.main(["-x", "-q", "-n", "0", "-p", "no:cacheprovider", *[str(scratch / t) for t in tests]])
             os._exit(int(code))
         except BaseException:
             os._exit(99)

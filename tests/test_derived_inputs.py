@@ -29,6 +29,8 @@ from gdir.sources import hash_files, import_closure, package_data
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 CLEAN = "results-clean-r100"
+#: Snakemake over a copy of the project: the integration run (`python -m pytest -q -m integration`).
+pytestmark = pytest.mark.integration
 
 
 def _env(cwd: Path) -> dict[str, str]:

@@ -117,6 +117,7 @@ def _kill_unlock_rerun(cwd: Path, cells: list[str], after: int, *extra: str) -> 
     _assert_complete_and_identical(cwd, cells)
 
 
+@pytest.mark.integration
 def test_sigkill_then_unlock_and_rerun_gives_the_uninterrupted_results(tmp_path):
     cwd = _scratch(tmp_path, SMALL)
     # A temporary file of an earlier killed write, for a cell not yet computed: the rerun removes it.
@@ -126,6 +127,7 @@ def test_sigkill_then_unlock_and_rerun_gives_the_uninterrupted_results(tmp_path)
     _kill_unlock_rerun(cwd, SMALL, 2)
 
 
+@pytest.mark.integration
 def test_sigint_stops_cleanly_and_the_rerun_completes(tmp_path):
     cwd = _scratch(tmp_path, SMALL)
     proc = _start(cwd, SMALL)
@@ -153,6 +155,7 @@ def _planned_shard_cells(cwd: Path, text: str) -> list[str]:
     return cells
 
 
+@pytest.mark.integration
 def test_sigkill_of_shards_keeps_their_finished_cells_and_the_rerun_computes_only_the_rest(tmp_path):
     cwd = _scratch(tmp_path, SHARDED)
     log = open(cwd / "snakemake-run.log", "ab")  # noqa: SIM115

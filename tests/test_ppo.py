@@ -6,14 +6,18 @@ these tests use ``max_runs`` of 1-2.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import warnings
 from pathlib import Path
 
 import pytest
 
-pytest.importorskip("stable_baselines3")
-pytest.importorskip("torch")
+# Found, not imported: collecting this file (every run of the suite does, deselected or not)
+# should not cost torch's import; gdir.agents.ppo imports them when a set is computed.
+for _name in ("stable_baselines3", "torch"):
+    if importlib.util.find_spec(_name) is None:
+        pytest.skip(f"{_name} is not installed", allow_module_level=True)
 
 from conftest import require, require_file
 
@@ -24,7 +28,11 @@ from gdir.results import SCHEMA, SUMMARY_KEYS
 ROOT = Path(__file__).resolve().parents[1]
 CELL = "cartpole-50/ppo-discrete/no-replay/trial-3"
 
-pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore::UserWarning")
+#: SB3 trains: the integration run (`python -m pytest -q -m integration`).
+pytestmark = [
+    pytest.mark.integration,
+    pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore::UserWarning"),
+]
 
 
 def run(cid: str, max_runs: int) -> dict:

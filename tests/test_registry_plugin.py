@@ -31,6 +31,9 @@ AGENT_ROWS_REPLAY = [
     "explore-count-gdir/replay",
 ]
 SEEDS, INSTANCES = 2, 2
+#: End to end (pip, `gdir run-many`, the frame, a table, a figure, the report, Snakemake): the
+#: integration run (`python -m pytest -q -m integration`).
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture(scope="module")

@@ -232,6 +232,7 @@ def test_gdir_table_and_check_print_one_line(nim_root, tmp_path, name, field):
     assert not (tmp_path / "diff.md").exists()  # no report from a broken cache
 
 
+@pytest.mark.integration
 @pytest.mark.skipif(not Path(SNAKEMAKE).exists(), reason="snakemake is not installed")
 def test_snakemake_table_rule_prints_the_line(tmp_path):
     """``snakemake paper_tables/table_27.md`` over a result whose runs were edited and summary

@@ -12,12 +12,15 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from conftest import require_file
 
 from gdir import experiments as ex
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+#: Snakemake over a copy of the project: the integration run (`python -m pytest -q -m integration`).
+pytestmark = pytest.mark.integration
 
 
 def _copy(dst: Path) -> None:

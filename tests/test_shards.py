@@ -174,6 +174,7 @@ def grid_project(tmp_path_factory):
     return _project(tmp_path_factory.mktemp("grid"), keep)
 
 
+@pytest.mark.integration
 def test_all_sends_each_cell_it_needs_in_exactly_one_shard(grid_project):
     text = _snakemake(grid_project, "-n", "all")
     shards, cells = planned(grid_project, text)
@@ -183,6 +184,7 @@ def test_all_sends_each_cell_it_needs_in_exactly_one_shard(grid_project):
     assert len(shards) <= 40
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("table", [16, 4, 27])
 def test_one_table_waits_only_for_cells_it_reads(grid_project, table):
     for old in (grid_project / "paper_tables").glob(f"table_{table:02d}.*"):
@@ -192,12 +194,14 @@ def test_one_table_waits_only_for_cells_it_reads(grid_project, table):
     _assert_partition(shards, _to_compute(grid_project, ex.table_cells(table)))
 
 
+@pytest.mark.integration
 def test_a_result_file_is_a_job_of_its_own(grid_project):
     cid = "walled-maze-100/go-explore/replay/trial-0"
     shards, cells = planned(grid_project, _snakemake(grid_project, "-n", f"results/{cid}.json"))
     assert shards == {} and cells == [cid]
 
 
+@pytest.mark.integration
 def test_result_files_of_other_code_are_each_a_job(grid_project):
     """Two result files named as targets, made by other code of two different hashes: both
     planned (each reads a code stamp written while planning; the second must not look missing)."""
@@ -214,6 +218,7 @@ def test_result_files_of_other_code_are_each_a_job(grid_project):
     assert shards == {} and sorted(cells) == sorted(cids)
 
 
+@pytest.mark.integration
 def test_a_shard_computes_its_cells_and_a_rerun_plans_nothing(tmp_path):
     nim = [c for c in ex.table_cells(27)]
     cwd = _project(tmp_path, [c.id for c in ex.table_cells(25)])

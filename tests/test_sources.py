@@ -406,6 +406,7 @@ def imported_by_cells():
     return {d["cell"]: d for d in map(json.loads, out.stdout.splitlines())}
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("cid", COVERAGE_CELLS)
 def test_a_cells_declared_modules_cover_what_it_imports(imported_by_cells, cid):
     got = imported_by_cells[cid]

@@ -115,6 +115,7 @@ def test_the_default_profile_sits_where_snakemake_reads_it():
 # --- invalidation by content (issue 12 item 5) --------------------------------------------------
 
 
+@pytest.mark.integration
 def test_sources_newer_than_results_plan_no_cell_job(project):
     # Every source file newer than every result (a fresh clone in the worst order), and
     # go_explore.py touched last: nothing to recompute.
@@ -125,6 +126,7 @@ def test_sources_newer_than_results_plan_no_cell_job(project):
     assert _cell_jobs(_counts(out)) == 0
 
 
+@pytest.mark.integration
 def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
     module = project / "gdir" / "agents" / "go_explore.py"
     original = module.read_bytes()
@@ -141,6 +143,7 @@ def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
     assert _cell_jobs(_planned(project, "all")) == 0
 
 
+@pytest.mark.integration
 def test_editing_an_environment_module_plans_exactly_its_cells(project):
     hanoi = project / "gdir" / "envs" / "hanoi.py"
     original = hanoi.read_text()
@@ -154,6 +157,7 @@ def test_editing_an_environment_module_plans_exactly_its_cells(project):
     assert _planned_cells(out, project) == hanoi_cells
 
 
+@pytest.mark.integration
 def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp_path):
     project = _copy_project(tmp_path)
     cell = "nim-11/go-explore/replay/trial-0"
@@ -171,6 +175,7 @@ def test_a_result_of_other_code_is_recomputed_and_an_edit_of_its_time_is_not(tmp
 # --- PPO sets cannot be forced (issue 9 item 5) -------------------------------------------------
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("force", [("--forcerun", "cell"), ("--forceall",)], ids=["forcerun-cell", "forceall"])
 def test_forcing_cells_plans_no_ppo_set(project, force):
     out = _dry_run(project, "all", *force)
@@ -180,6 +185,7 @@ def test_forcing_cells_plans_no_ppo_set(project, force):
     assert "ppo_set" not in _counts(out)
 
 
+@pytest.mark.integration
 def test_ppo_sets_are_computed_only_when_asked(project):
     # The same force with compute_ppo=true (also written as "true") does plan the sets.
     counts = _planned(project, "paper_tables/table_39.md", "--forceall", "--config", "compute_ppo=true")
@@ -206,6 +212,7 @@ def test_readme_force_commands_put_targets_first():
 # --- one table ---------------------------------------------------------------------------------
 
 
+@pytest.mark.integration
 def test_one_table_plans_only_its_cells(tmp_path):
     project = _copy_project(tmp_path)
     shutil.rmtree(project / "results")
