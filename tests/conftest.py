@@ -8,11 +8,15 @@
   which file is missing.
 - :data:`REFERENCE` is the folder of the authors' reference traces: ``GDIR_REFERENCE`` if set,
   else ``<repository root>/../shared/reference``.
+- :func:`committed_frame` is ``gdir.frame.load_frame`` of the committed ``results/``, built once per
+  test run (4 CPU-seconds) and shared by the pytest-xdist workers through the run's temporary folder.
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -127,3 +131,29 @@ def shipped_limits_lifted() -> str:
 
     shipped = yaml.safe_load((REPO / "workflow" / "config.yaml").read_text()).get("beyond_limits") or {}
     return "beyond_limits={" + ", ".join(f"{e}: null" for e in shipped) + "}"
+
+
+@pytest.fixture(scope="session")
+def committed_frame(tmp_path_factory):
+    """``gdir.frame.load_frame(REPO / "results")``, read once per test run; callers must not modify it.
+
+    Under pytest-xdist each worker is a process of its own: the first to ask loads the frame and
+    pickles it into the folder the workers' temporary folders share, the others wait on a lock
+    and read the pickle (an exact copy: dtypes, categories and index included).
+    """
+    from gdir.frame import load_frame
+
+    results = require_file(REPO / "results", "the committed results")
+    if os.environ.get("PYTEST_XDIST_WORKER") is None:
+        return load_frame(results)
+    shared = tmp_path_factory.getbasetemp().parent
+    with open(shared / "committed-frame.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        cache = shared / "committed-frame.pickle"
+        if cache.exists():
+            return pickle.loads(cache.read_bytes())
+        frame = load_frame(results)
+        tmp = cache.with_suffix(".tmp")
+        tmp.write_bytes(pickle.dumps(frame))
+        tmp.rename(cache)
+        return frame

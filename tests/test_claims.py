@@ -336,9 +336,10 @@ def test_instance_view_takes_the_jth_instance_and_holds_ppo():
     assert held == {("cartpole-50", "ppo-discrete", False)}
 
 
-def test_table3_claims_get_an_instance_verdict_with_ppo_held():
+def test_table3_claims_get_an_instance_verdict_with_ppo_held(committed_frame):
     """The instance view evaluates the sides that have instances (issue 17 item 4)."""
-    frame = cl.load("results")
+    assert cl.views.results_folder("results").resolve() == REPO / "results"  # what cl.load("results") loads
+    frame = committed_frame.copy()
     a = cl.audit(frame, frame, PUB, reps=10, claims=[cl.by_id("C16")])[0]
     assert a.instances.varied >= 20 and a.instances.held
     assert sum(a.instances.counts.values()) == a.instances.varied

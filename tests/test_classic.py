@@ -229,7 +229,13 @@ class Counter_(dict):
 P_RANDOM = (1.0, 0.5, 0.2, 0.1, 0.05)
 
 
-@pytest.mark.parametrize("seed", range(5))
+#: The seeds of the long sequences below.  A sequence's first N ticks do not depend on its length
+#: (the generator is seeded by (seed, env) and read once per tick), so 300 ticks of these seeds
+#: are the start of the 500 below: the branching test runs the other seeds.
+LONG_SEEDS = (0, 3)
+
+
+@pytest.mark.parametrize("seed", [s for s in range(len(P_RANDOM)) if s not in LONG_SEEDS])
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_branching_equivalence_with_deep_copies(env_id, seed):
     stats = run_equivalence(env_id, seed, 300, P_RANDOM[seed])
@@ -240,11 +246,31 @@ def test_branching_equivalence_with_deep_copies(env_id, seed):
 def test_equivalence_sequences_cover_success_and_time_limit(env_id):
     """Longer sequences, random and mostly-heuristic, reach both success and the 200-step limit."""
     total = Counter_()
-    for seed in (0, 3):
-        for k, v in run_equivalence(env_id, seed, 500, P_RANDOM[seed]).items():
+    for seed in LONG_SEEDS:
+        stats = run_equivalence(env_id, seed, 500, P_RANDOM[seed])
+        assert stats["branches"] >= 5
+        for k, v in stats.items():
             total[k] += v
     assert total["solved"] > 0
     assert total["truncated"] > 0
+
+
+def test_a_sequence_is_the_start_of_a_longer_one(monkeypatch):
+    """What lets the branching test leave LONG_SEEDS to the long sequences: the first ticks of a
+    sequence are the same whatever its length (same actions, same branches, same checks)."""
+    seen: list[list[str]] = []
+
+    def record(ours, ref, where):
+        seen[-1].append(f"{where} {np.asarray(ours.state).tobytes().hex()} {ours.key.hex()}")
+        return real(ours, ref, where)
+
+    real = assert_same
+    monkeypatch.setitem(globals(), "assert_same", record)
+    for n in (40, 90):
+        seen.append([])
+        run_equivalence("mountaincar-repeat", LONG_SEEDS[1], n, P_RANDOM[LONG_SEEDS[1]])
+    short, long = seen
+    assert len(long) > len(short) > 0 and long[: len(short)] == short
 
 
 @pytest.mark.slow

@@ -29,8 +29,8 @@ def _detail(cell_id: str) -> list[dict]:
 
 
 @pytest.fixture(scope="module")
-def frame():
-    return fr.load_frame(RESULTS)
+def frame(committed_frame):
+    return committed_frame  # fr.load_frame(RESULTS), shared with the other tests of the run
 
 
 @pytest.fixture(scope="module")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import zlib
 
 import numpy as np
@@ -31,23 +32,29 @@ def test_probability_of_improvement_hand_computed():
 
 
 def test_intervals_equal_rliable():
-    """Our vectorised bootstrap gives rliable's get_interval_estimates, resample for resample."""
+    """Our vectorised bootstrap gives rliable's get_interval_estimates, resample for resample.
+
+    At 500 resamples: rliable calls the metric once per resample (2000 are 4 s of the fast
+    suite), and ``reps`` only sets how many indices are drawn (one ``np.random.choice`` for
+    ours and rliable's alike); the report's REPS is pinned below."""
     from rliable import library as rly
     from rliable import metrics
 
+    assert rb.REPS == 2000
+    for f in (rb.interval, rb.probability_of_improvement):
+        assert inspect.signature(f).parameters["reps"].default == rb.REPS
+    reps = 500
     rs = np.random.RandomState(3)
     x = rs.randint(1, 101, size=(12, 1)).astype(float)
     y = rs.randint(1, 101, size=(12, 1)).astype(float)
-    ours = rb.interval(x, "iqm", "toy")
+    ours = rb.interval(x, "iqm", "toy", reps=reps)
     np.random.seed(zlib.crc32(b"toy"))
-    point, ci = rly.get_interval_estimates(
-        {"toy": x}, lambda s: np.array([metrics.aggregate_iqm(s)]), reps=rb.REPS
-    )
+    point, ci = rly.get_interval_estimates({"toy": x}, lambda s: np.array([metrics.aggregate_iqm(s)]), reps=reps)
     assert ours.value == pytest.approx(point["toy"][0], abs=1e-12)
     assert (ours.lo, ours.hi) == pytest.approx(tuple(ci["toy"].ravel()), abs=1e-12)
-    poi = rb.probability_of_improvement(x, y, "pair")
+    poi = rb.probability_of_improvement(x, y, "pair", reps=reps)
     np.random.seed(zlib.crc32(b"pair"))
-    point, ci = rly.get_interval_estimates({"pair": (x, y)}, metrics.probability_of_improvement, reps=rb.REPS)
+    point, ci = rly.get_interval_estimates({"pair": (x, y)}, metrics.probability_of_improvement, reps=reps)
     assert poi.value == pytest.approx(point["pair"], abs=1e-12)
     assert (poi.lo, poi.hi) == pytest.approx(tuple(ci["pair"].ravel()), abs=1e-12)
 
