@@ -1,4 +1,5 @@
-"""Mutation testing of the gate, the loader, the summary and the table renderer.
+"""Mutation testing of the gate, the loader, the summary, the table renderer, the results frame,
+the robustness study and the claims engine.
 
     nice -n 5 python tests/mutation.py                      # every module in MODULES
     nice -n 5 python tests/mutation.py gdir/check.py        # one module
@@ -10,7 +11,7 @@ mutant is one change to one node of the module -- a number +1, a string wrapped 
 comparison, arithmetic or boolean operator swapped, ``not`` or unary ``-`` dropped, ``True`` and
 ``False`` swapped, an element of a literal tuple/list/set/dict dropped or two neighbours swapped,
 a keyword argument dropped, a statement replaced by ``pass``, a returned value by ``None``,
-``break`` and ``continue`` swapped.  Docstrings are not mutated.  Swaps of two elements of a
+``break`` and ``continue`` swapped.  Docstrings (any bare string statement) are not mutated.  Swaps of two elements of a
 set literal are listed as ``equivalent`` without running (a set has no order).
 
 The repository is copied to a scratch folder; for each mutant the module is rewritten there and
@@ -50,8 +51,15 @@ MODULES: dict[str, list[str]] = {
 _TABLE_TESTS = ["tests/test_gate.py", "tests/test_tables.py", "tests/test_tables_published.py", "tests/test_golden.py"]
 for _name in ("format", "render", "data", "agents", "trials", "ppo", "grid", "ablation", "replay", "spec", "__init__"):
     MODULES[f"gdir/tables/{_name}.py"] = _TABLE_TESTS
-COPY = ("gdir", "tests", "paper_tables", "results", "workflow", "Snakefile", "pyproject.toml")
-PRELOAD = ("numpy", "scipy.stats", "jinja2", "gymnasium", "pytest", "csv", "decimal", "json")
+#: The results frame, the robustness study's statistics and report, the claims engine and views
+#: (run with ``--every``: hundreds of mutants each; MUTATION.md gives the sample).
+MODULES["gdir/frame.py"] = ["tests/test_frame.py", "tests/test_derived_outputs.py"]
+MODULES["gdir/robustness.py"] = ["tests/test_robustness.py", "tests/test_derived_outputs.py"]
+_CLAIMS_TESTS = ["tests/test_claims_engine.py", "tests/test_claims.py"]
+MODULES["gdir/claims/engine.py"] = _CLAIMS_TESTS
+MODULES["gdir/claims/views.py"] = _CLAIMS_TESTS
+COPY = ("gdir", "tests", "paper_tables", "results", "results-clean-r100", "workflow", "Snakefile", "pyproject.toml")
+PRELOAD = ("numpy", "scipy.stats", "jinja2", "gymnasium", "pytest", "csv", "decimal", "json", "pandas", "xdist")
 
 
 @dataclass
@@ -94,14 +102,13 @@ SIMPLE_STMTS = (ast.Assign, ast.AugAssign, ast.AnnAssign, ast.Expr, ast.Raise, a
 
 
 def _docstrings(tree: ast.AST) -> set[int]:
+    """Every statement that is a bare string (docstrings, and the attribute docstrings below a
+    field or a constant): a program never reads one, so replacing or rewording it is equivalent."""
     out = set()
     for node in ast.walk(tree):
-        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
-            body = node.body
-            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
-                if isinstance(body[0].value.value, str):
-                    out.add(id(body[0]))
-                    out.add(id(body[0].value))
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
+            out.add(id(node))
+            out.add(id(node.value))
     return out
 
 

@@ -190,3 +190,97 @@ def test_seed_scores_of_seed_invariant_cells_are_not_a_sample():
     # (gdir.robustness.improvements reports such a pair as its one comparison: tests/test_beyond.py)
     x, y, runs, _ = scores(tables, Comparison("inv", ((a, b),)), "instances")
     assert runs == (2, 2) and (-x[:, 0]).tolist() == [1.0, 2.0]
+
+
+# --- pinned by the mutation run (tests/MUTATION.md, gdir/claims/engine.py) ----------------------
+
+
+def test_verdicts_rank_not_checkable_below_fails():
+    from gdir.claims.audit import worse
+
+    ranked = [HOLDS, EXCEPTIONS, FAILS, NA]
+    for i, a in enumerate(ranked):
+        for j, b in enumerate(ranked):
+            assert worse(a, b) == (i > j), (a, b)
+
+
+def test_the_engines_records_are_frozen():
+    import dataclasses
+
+    from gdir.claims import engine
+
+    for cls in (engine.Item, engine.Part, engine.Verdict, engine.Reading, engine.Comparison, engine.Claim):
+        assert cls.__dataclass_params__.frozen, cls.__name__
+    part = Part("a", ALL, (cl.engine.check("x", True),))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        part.what = "b"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        cl.Verdict.of(part).status = FAILS
+
+
+def test_the_verdicts_words_as_printed_in_claims_md():
+    assert (HOLDS, EXCEPTIONS, FAILS, NA) == ("holds", "holds with exceptions", "fails", "not checkable")
+    assert cl.Verdict(NA, missing="walled-maze-10/x/replay").brief() == "not checkable here: walled-maze-10/x/replay"
+
+
+def test_numbers_print_as_the_report_prints_them():
+    from gdir.claims.engine import _fmt, fs
+
+    assert [_fmt(v) for v in (7, "x", True, False, None, float("nan"), 3.0, 2.5, 1 / 3)] == [
+        "7", "x", "yes", "no", "-", "-", "3", "2.5", "0.3333",
+    ]  # fmt: skip
+    assert [fs(v) for v in (100, 100.0, 14, 14.5)] == ["-", "-", "14", "14.5"]
+
+
+def test_a_boolean_cell_is_true_only_when_true():
+    import pandas as pd
+
+    from gdir.claims.engine import _true
+
+    flags = pd.array([True, False, None], dtype="boolean")
+    assert [_true(x) for x in (*flags, True, False, None, float("nan"), pd.NA)] == [
+        True, False, False, True, False, False, False, False,
+    ]  # fmt: skip
+
+
+def test_compare_ranks_nan_worst_and_two_nans_tie():
+    from gdir.claims.engine import compare
+
+    nan = float("nan")
+    cases = [(nan, nan), (nan, 5.0), (5.0, nan), (3.0, 5.0), (5.0, 3.0), (4.0, 4.0)]
+    got = [(compare("l", a, b, lower).outcome, compare("l", a, b, lower).detail) for lower in (True, False) for a, b in cases]
+    assert got == [
+        ("tie", "- vs -"), ("against", "- vs 5"), ("for", "5 vs -"), ("for", "3 vs 5"), ("against", "5 vs 3"), ("tie", "4 vs 4"),
+        ("tie", "- vs -"), ("against", "- vs 5"), ("for", "5 vs -"), ("against", "3 vs 5"), ("for", "5 vs 3"), ("tie", "4 vs 4"),
+    ]  # fmt: skip
+    assert compare("l", 1.0, 2.0, fmt=lambda v: f"<{v}>").detail == "<1.0> vs <2.0>"
+
+
+def test_brief_lists_three_exceptions_then_counts_the_rest():
+    from gdir.claims import engine as e
+
+    def verdict(n):
+        return cl.Verdict.of(e.Part("X beats Y", ALL, tuple(e.check(f"env-{i}", i < 2, f"{i} vs 1") for i in range(n))))
+
+    head = "X beats Y: 2 for, 0 tie, {} against; exceptions: env-2 (2 vs 1); env-3 (3 vs 1); env-4 (4 vs 1)"
+    assert verdict(5).brief() == head.format(3)
+    assert verdict(7).brief() == head.format(5) + " (+2 more)"
+    assert verdict(7).brief(limit=4) == head.format(5) + "; env-5 (5 vs 1) (+1 more)"
+    assert verdict(7).brief(limit=5) == head.format(5) + "; env-5 (5 vs 1); env-6 (6 vs 1)"
+
+
+def test_bad_outcome_or_quantifier_is_refused():
+    from gdir.claims import engine as e
+
+    with pytest.raises(ValueError, match=r"^item outcome 'maybe'$"):
+        e.Item("x", "maybe")
+    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, most, trend, some$"):
+        e.Part("x", "usually", ())
+
+
+@pytest.mark.parametrize(
+    "quote, reading, named", [("", "r", "quote"), ("q", " ", "reading"), ("", "", "quote"), (None, "r", "quote")]
+)
+def test_a_claim_needs_its_quote_and_reading(quote, reading, named):
+    with pytest.raises(cl.engine.ClaimError, match=rf"^claim C904: {named} must be a non-empty string$"):
+        claim("C904", section="6 Discussion", quote=quote, reading=reading, registry=Registry())

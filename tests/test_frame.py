@@ -267,3 +267,58 @@ def test_cli_frame_writes_the_csv(results, tmp_path, capsys):
     assert main(["frame", "--results", str(results), "--out", str(out)]) == 0
     assert "6 cells" in capsys.readouterr().out
     assert len(out.read_text().splitlines()) == 7
+
+
+# --- pinned by the mutation run (tests/MUTATION.md, gdir/frame.py) ------------------------------
+
+
+def test_module_names_come_from_the_registry():
+    from gdir import experiments as ex
+    from gdir import registry
+
+    assert frame.ENV_FAMILIES == tuple(f.name for f in registry.env_families())
+    assert frame.ENV_FAMILIES[:2] == ("unwalled-maze", "walled-maze")
+    assert frame.PAPER_AGENTS == tuple(a for _, a in ex.AGENT_ROWS)
+    assert frame.PAPER_AGENTS[:2] == ("random", "td-train")
+    with pytest.raises(AttributeError, match=r"^module 'gdir\.frame' has no attribute 'NO_SUCH'$"):
+        frame.NO_SUCH  # noqa: B018
+
+
+def test_random_range_agents_sort_by_their_number_not_as_text():
+    order = frame.agent_order(["explore-count-random-7", "explore-count-random-100"])
+    ranges = [int(a.rsplit("-", 1)[1]) for a in order if a.startswith("explore-count-random-")]
+    assert ranges == [1, 5, 7, 10, 20, 50, 100]
+
+
+def test_load_runs_columns_values_and_the_default_root(results, monkeypatch):
+    columns = ["cell_id", "env", "agent", "replay", "trial", "run", "solved", "steps", "memory", "cumulative_solves"]
+    empty = frame.load_runs(results, [])
+    assert list(empty.columns) == columns and len(empty) == 0
+    cid = "hanoi-3/go-explore/no-replay/trial-2"
+    runs = frame.load_runs(results, [cid])
+    assert list(runs.columns) == columns
+    assert runs.to_dict("records")[1] == {
+        "cell_id": cid, "env": "hanoi-3", "agent": "go-explore", "replay": False, "trial": 2, "run": 2,
+        "solved": False, "steps": 7, "memory": 6, "cumulative_solves": 0,
+    }  # fmt: skip
+    monkeypatch.chdir(results.parent)  # the default root is ./results
+    assert frame.load_runs(cells=[cid]).equals(runs)
+    default = frame.load_frame()
+    assert set(default["root"]) == {"results"}
+    assert default.drop(columns="root").equals(frame.load_frame(results).drop(columns="root"))
+
+
+def test_agent_base_keeps_the_registry_order(results):
+    cats = list(frame.load_frame(results)["agent_base"].cat.categories)
+    assert cats[:5] == ["random", "td-train", "td-test", "q-train", "q-test"]
+    assert "explore-count-random-5" not in cats and cats.index("explore-count") < cats.index("ppo-discrete")
+
+
+def test_dtypes_hold_when_no_cell_solves(tmp_path):
+    root = tmp_path / "results"
+    _write(root, _doc("hanoi-3/go-explore/no-replay/trial-2", [{"solved": False, "steps": 7, "memory": 5, "draws": 0}]))
+    _write(root, _doc("mountaincar-repeat/random/no-replay/trial-0", [{"solved": False, "steps": 200, "memory": None}]))
+    df = frame.load_frame(root)
+    for col, dtype in frame.COLUMNS.items():
+        assert str(df[col].dtype) == dtype, col
+    assert df["steps_avg"].isna().all()
