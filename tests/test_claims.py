@@ -476,7 +476,8 @@ def test_new_environments_view_reads_whatever_non_paper_results_are_present():
     assert {r["env_base"] for r in recs} == {"unwalled-maze-37"}
     v = cl.by_id("C30").evaluate_beyond(cl.View(recs))
     assert v.status == HOLDS and v.parts[0].counts == (1, 0, 0)
-    assert cl.by_id("C43").evaluate_beyond(cl.View(recs)).status == cl.NA  # needs both kinds
+    none = cl.by_id("C43").evaluate_beyond(cl.View(recs))  # needs both kinds
+    assert none.status == cl.NA and none.missing == "no cell it reads exists in the new environments"
     assert cl.by_id("C07").beyond is None  # about named paper environments
     text = cl.render(cl.audit(to_frame(rows), to_frame(rows), PUB, reps=10, claims=[cl.by_id("C30")]))
     assert "## New environments" in text and "unwalled-maze-37" in text

@@ -284,3 +284,71 @@ def test_bad_outcome_or_quantifier_is_refused():
 def test_a_claim_needs_its_quote_and_reading(quote, reading, named):
     with pytest.raises(cl.engine.ClaimError, match=rf"^claim C904: {named} must be a non-empty string$"):
         claim("C904", section="6 Discussion", quote=quote, reading=reading, registry=Registry())
+
+
+def test_tally_words():
+    from gdir.claims import engine as e
+
+    def tally(*outcomes):
+        return e.Part("p", ALL, tuple(e.Item(str(i), o) for i, o in enumerate(outcomes))).tally()
+
+    assert tally("for", "for", "tie") == "2 for, 1 tie, 0 against (all: every item for)"
+    assert tally("for", "against") == "1 for, 0 ties, 1 against (all: every item for)"
+    assert tally("tie", "tie") == "0 for, 2 ties, 0 against (all: every item for)"
+
+
+def test_an_id_declared_twice_names_both_predicates():
+    reg = Registry()
+
+    @claim("C905", section="6 Discussion", quote="q", reading="r", registry=reg)
+    def first(v):
+        return Part("p", ALL, ())
+
+    with pytest.raises(cl.engine.ClaimError, match=r"^claim id C905 declared twice: first and second$"):
+
+        @claim("C905", section="6 Discussion", quote="q", reading="r", registry=reg)
+        def second(v):
+            return Part("p", ALL, ())
+
+
+def test_declaring_returns_the_predicate_and_the_registry_counts_it():
+    reg = Registry()
+
+    def pred(v):
+        return Part("p", ALL, (cl.engine.check("x", True),))
+
+    assert claim("C906", section="Abstract", quote="q", reading="r", registry=reg)(pred) is pred
+    assert len(reg) == 1 and "C906" in reg and reg.get("C906") is pred.claim
+    assert reg.add(cl.engine.Claim(**{**pred.claim.__dict__, "id": "C907"})).id == "C907" and len(reg) == 2
+    assert pred.claim(frame(["for"])).status == HOLDS  # calling a claim evaluates it
+    with pytest.raises(cl.engine.ClaimError, match=r"^claim id '7': expected C and two or three digits$"):
+        claim("7", section="Abstract", quote="q", reading="r", registry=reg)
+
+
+@pytest.mark.parametrize(
+    "section, paragraph, tables, where",
+    [
+        ("6 Discussion", "para 2", (8, 3, 4, 5, 10), "Section 6 Discussion, para 2 (Tables 3-5, 8, 10)"),
+        ("Appendix B", "", (7,), "Appendix B (Table 7)"),
+        ("Abstract", "", (), "Abstract"),
+    ],
+)
+def test_where_a_claim_sits(section, paragraph, tables, where):
+    reg = Registry()
+
+    @claim("C908", section=section, paragraph=paragraph, tables=tables, quote="q", reading="r", registry=reg)
+    def pred(v):
+        return Part("p", ALL, ())
+
+    assert pred.claim.where == where
+
+
+def test_items_verdicts_and_grades_in_words():
+    from gdir.claims import engine as e
+
+    assert e.check("x", True).detail == "" and e.check("x", False, "3 vs 4").outcome == e.AGAINST
+    assert e.Item("a", e.FOR, "3 vs 4").text() == "a (3 vs 4)" and e.Item("a", e.FOR).text() == "a"
+    with pytest.raises(ValueError, match=r"^a verdict needs at least one part$"):
+        cl.Verdict.of([])
+    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, most, trend, some$"):
+        grade("usually", 1, 0, 0)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import inspect
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -127,3 +128,42 @@ def test_paper_inside_the_interval(paper, inside):
     report = rb.robustness_report(frame(rows), {(14, "Go-Explore", "First Solve Run"): paper}, seeds=5, instances=0)
     line = next(ln for ln in rb.render_md(report).splitlines() if ln.startswith("| 14 |"))
     assert line.split(" | ")[9] == inside
+
+
+# --- the report to the character (a toy grid; pinned by the mutation run, tests/MUTATION.md) --------
+
+GOLDEN = Path(__file__).resolve().parent / "golden"
+
+
+def _toy_report() -> dict:
+    """Seeds and instances of a GDIR pair and a replay pair on the unwalled maze, a walled-maze
+    cell (one instance) with a paper value, and a seed-invariant cell."""
+    from gdir.experiments import parse_cell
+
+    rows, grid = [], []
+
+    def cell(env, agent, replay, table, label, fsr, seeds=(), instances=(), invariant=False):
+        grid.append((table, label, parse_cell(f"{env}/{agent}/{'replay' if replay else 'no-replay'}/trial-0")))
+        common = dict(env_base=env, agent=agent, replay=replay, seed_invariant=invariant,
+                      random_draws=0 if invariant else 50)
+        solved = lambda f: dict(solve_count=0 if f >= 100 else 7, solve_rate=0.0 if f >= 100 else 0.07,  # noqa: E731
+                                steps_min=np.nan if f >= 100 else 20.0 + f)
+        rows.append({**common, "instance": 1, "trial": 0, "first_solve_run_budget": fsr, **solved(fsr)})
+        rows.extend({**common, "instance": 1, "trial": k + 1, "first_solve_run_budget": f, **solved(f)}
+                    for k, f in enumerate(seeds))
+        rows.extend({**common, "instance": k + 2, "trial": 0, "first_solve_run_budget": f, **solved(f)}
+                    for k, f in enumerate(instances))
+
+    cell("unwalled-maze-10", "go-explore-gdir", True, 8, "Go-Explore GDIR", 2, (1, 2, 3, 2), (2, 4, 3))
+    cell("unwalled-maze-10", "go-explore", True, 8, "Go-Explore", 6, (5, 9, 100, 7), (8, 6, 100))
+    cell("unwalled-maze-10", "go-explore", False, 8, "Go-Explore", 11, (12, 10, 30, 100), (9, 14, 12))
+    cell("walled-maze-10", "go-explore", True, 14, "Go-Explore", 12, (3, 4, 5, 6))
+    cell("walled-maze-10", "explore-count", True, 14, "Explore-Count", 1, invariant=True)
+    published = {(8, "Go-Explore", "First Solve Run"): "5", (14, "Go-Explore", "First Solve Run"): "-"}
+    return rb.robustness_report(frame(rows), published, seeds=4, instances=3, rows=grid)
+
+
+@pytest.mark.parametrize("fmt", ["md", "tex"])
+def test_toy_report_to_the_character(fmt):
+    got = (rb.render_md if fmt == "md" else rb.render_tex)(_toy_report())
+    assert got == (GOLDEN / f"robustness-toy.{fmt}").read_text()
