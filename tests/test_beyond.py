@@ -130,6 +130,7 @@ def test_markdown_and_latex_name_every_row_and_comparison(report):
     assert {ln.count("&") for ln in body[: 1 + 2 * 17]} == {8}  # 9 columns, header and every row
 
 
+@pytest.mark.integration
 def test_rendering_twice_gives_identical_bytes(results, tmp_path):
     outs = []
     for k in range(2):
@@ -307,6 +308,7 @@ def test_without_limits_the_output_is_unchanged(results, report):
     assert "beyond_limits" not in beyond.render_md(report) and "beyond\\_limits" not in beyond.render_tex(report)
 
 
+@pytest.mark.integration
 def test_gdir_beyond_limit_option(results, limited, tmp_path):
     args = ["--results", str(results), "--seeds", str(SEEDS), "--instances", str(INSTANCES), "--out-md", "b.md"]
     envs = [x for e in ENVS for x in ("--env", e)]
@@ -358,6 +360,7 @@ def _shard_cells(cwd: Path, text: str) -> set[str]:
     return cells
 
 
+@pytest.mark.integration
 def test_the_workflow_plans_the_grid_in_shards_then_seeds_from_trial_0_then_nothing(tmp_path):
     require_file(SNAKEMAKE, "the snakemake executable")
     for name in ("Snakefile", "workflow", "profiles", "gdir"):

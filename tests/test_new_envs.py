@@ -457,6 +457,7 @@ def test_a_cell_runs_through_gdir_run(cid, entry_point_site, tmp_path):
     assert set(own) <= set(cell_modules(cell))
 
 
+@pytest.mark.integration
 def test_the_workflow_with_the_new_envs_plans_no_paper_cell(entry_point_site, tmp_path):
     """``snakemake -n all`` with the new envs in ``extra_envs`` plans exactly the paper cells it
     plans without them (none, once results are current): their registration touches no paper

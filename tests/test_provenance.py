@@ -12,6 +12,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from gdir import provenance as prov
 
 
@@ -22,6 +24,7 @@ def test_machine_names_the_processor():
     assert machine["cpu"] in models
 
 
+@pytest.mark.integration
 def test_torch_capability_only_when_torch_is_loaded_and_as_torch_reports_it():
     code = (
         "import json, sys\n"

@@ -34,7 +34,9 @@ def _python(code: str, *args: str, env: dict | None = None) -> subprocess.Comple
 
 
 def test_the_paper_families_and_agents_in_the_papers_order():
-    assert [f.name for f in registry.env_families()] == list(PAPER_FAMILIES)
+    # First, in the paper's order; a plugin that an earlier test of this process loaded (gdir's
+    # own: acrobot, frozenlake, minigrid) comes after them (two xdist workers share the files).
+    assert [f.name for f in registry.env_families()][: len(PAPER_FAMILIES)] == list(PAPER_FAMILIES)
     assert [f.name for f in registry.agent_families()] == ["tabular", "go-explore", "ppo"]
     rows = [a for _, a in ex.AGENT_ROWS]
     assert list(registry.agent_names())[: len(rows)] == rows  # Tables 8-19's rows come first
