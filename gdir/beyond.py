@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from gdir import experiments as ex
 from gdir import registry
-from gdir.robustness import Estimate, _est, _fmt, _poi, poi_seeds, robustness_report
+from gdir.robustness import Estimate, _est, _fmt, _poi, poi_seeds, robustness_report, tex_longtable
 
 
 class BeyondError(ValueError):
@@ -288,20 +288,7 @@ def render_tex(report) -> str:
         return " & ".join(tex_escape(c) for c in cells) + r" \\"
 
     def longtable(spec, caption, header, body):
-        return [
-            r"{\tiny\setlength{\tabcolsep}{1pt}\setlength{\LTcapwidth}{\textwidth}",
-            rf"\begin{{longtable}}{{{spec}}}",
-            rf"\caption{{{caption}}}\\",
-            r"\toprule",
-            row(header),
-            r"\midrule",
-            r"\endhead",
-            *body,
-            r"\bottomrule",
-            r"\end{longtable}",
-            "}",
-            "",
-        ]
+        return tex_longtable(spec, caption, row(header), body)
 
     out = ["% The paper's agents on environments beyond it (gdir beyond); needs booktabs and longtable.", ""]
     if not report["envs"]:

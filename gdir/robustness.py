@@ -488,6 +488,25 @@ def render_md(report) -> str:
     return "\n".join(out)
 
 
+def tex_longtable(spec: str, caption: str, header: str, body) -> list[str]:
+    """A tiny booktabs longtable (the robustness and beyond reports): column ``spec``, ``caption``
+    (LaTeX), the ``header`` line and the ``body`` lines, each already a LaTeX row."""
+    return [
+        r"{\tiny\setlength{\tabcolsep}{1pt}\setlength{\LTcapwidth}{\textwidth}",
+        rf"\begin{{longtable}}{{{spec}}}",
+        rf"\caption{{{caption}}}\\",
+        r"\toprule",
+        header,
+        r"\midrule",
+        r"\endhead",
+        *body,
+        r"\bottomrule",
+        r"\end{longtable}",
+        "}",
+        "",
+    ]
+
+
 def render_tex(report) -> str:
     """The report as three longtables (booktabs, longtable): over seeds, over instances, and the
     probabilities of improvement; the min-steps columns stay in the Markdown."""
@@ -499,20 +518,7 @@ def render_tex(report) -> str:
         return " & ".join(tex_escape(c.replace("**", "")) for c in cells) + r" \\"
 
     def longtable(spec, caption, header, rows):
-        return [
-            r"{\tiny\setlength{\tabcolsep}{1pt}\setlength{\LTcapwidth}{\textwidth}",
-            rf"\begin{{longtable}}{{{spec}}}",
-            rf"\caption{{{caption}}}\\",
-            r"\toprule",
-            row(header),
-            r"\midrule",
-            r"\endhead",
-            *(row(r) for r in rows),
-            r"\bottomrule",
-            r"\end{longtable}",
-            "}",
-            "",
-        ]
+        return tex_longtable(spec, caption, row(header), [row(r) for r in rows])
 
     short = {"seed-invariant": "inv.", "one instance": "one"}
     seeds, instances = [], []
