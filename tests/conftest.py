@@ -24,6 +24,13 @@ from pathlib import Path
 
 import pytest
 
+# pytest caches the assertion-rewritten test modules in tests/__pycache__; under an environment's
+# PYTHONDONTWRITEBYTECODE (this machine's shells set it) every run and every xdist worker rewrites
+# all 45 of them again: 9 s of collection against 3 s.  The test process writes bytecode whatever
+# the environment says (subprocesses keep it); gdir's own modules never go through .pyc files
+# (gdir/sources.py compiles their bytes), so the code hashes are unaffected.
+sys.dont_write_bytecode = False
+
 # A shell starts a background job (`cmd &` without job control) with SIGINT ignored, and an
 # ignored signal is inherited through exec: every process a test starts would then ignore the
 # SIGINT that the interrupt tests send.  Handling it here gives the children the default.
