@@ -305,8 +305,9 @@ def beyond_files():
 
 
 def beyond_report_files():
-    """What rule figures (the Snakemake report) adds with extra envs: the beyond outputs and the
-    page of beyond.md; nothing without (the paper's report is unchanged)."""
+    """The files the report's rule `figures` adds with extra envs, the beyond outputs and the
+    page of beyond.md, or none without them (the paper's report is unchanged).  (No rule name
+    and colon on one line: snakemake --lint reads that as a rule beside these functions.)"""
     return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if EXTRA_ENVS else []
 
 
