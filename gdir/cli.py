@@ -26,6 +26,12 @@ def _fail(message: str) -> int:
     return 2
 
 
+def _fail_compute(message: str) -> int:
+    """A cell that could not be computed: one line, exit 1, nothing written."""
+    print(f"gdir: error: {message}", file=sys.stderr)
+    return 1
+
+
 def cmd_run(args) -> int:
     from gdir.experiments import CellError, parse_cell
     from gdir.fidelity import Fidelity
@@ -44,10 +50,11 @@ def cmd_run(args) -> int:
     import os
     from pathlib import Path
 
-    from gdir.compute import timed_compute_cell
-    from gdir.results import SUMMARY_KEYS, remove_stale_temporaries, result_path, write_json_atomic
+    from gdir import key
+    from gdir.results import SUMMARY_KEYS, remove_stale_temporaries, result_path, results_root, write_json_atomic
 
-    out = args.out or str(result_path("results", cell.id))
+    # Another fidelity or run count never lands on the canonical result: its own folder, as the workflow's.
+    out = args.out or str(result_path(results_root(fidelity.name, cell.runs), cell.id))
     if out != "-":  # fail before hours of work, not after
         parent = Path(out).parent
         try:
@@ -57,7 +64,12 @@ def cmd_run(args) -> int:
         if not os.access(parent, os.W_OK) or Path(out).is_dir():
             return _fail(f"--out {out!r}: not a writable file path")
         remove_stale_temporaries(out)  # left by a run of this cell that was killed mid-write
-    doc = timed_compute_cell(cell, fidelity)
+    try:
+        doc = key.compute(cell, fidelity)
+    except key.ComputeFailed as exc:
+        if exc.detail:
+            print(exc.detail, file=sys.stderr, end="")
+        return _fail_compute(str(exc))
     if out != "-":
         try:
             write_json_atomic(out, doc)
@@ -152,9 +164,10 @@ def cmd_frame(args) -> int:
 
 def cmd_verify(args) -> int:
     """Recompute cells from scratch and compare with their cached JSON (provenance aside)."""
-    from gdir.cell import code_hash
+    from gdir import key
     from gdir.compute import compute_cell
     from gdir.experiments import CellError, all_cells, parse_cell, verification_sample
+    from gdir.fidelity import PAPER
     from gdir.results import ResultError, load_result, result_path
 
     try:
@@ -178,12 +191,12 @@ def cmd_verify(args) -> int:
     for cell in all_cells():
         path = result_path(args.results, cell.id)
         if path.exists():
-            recorded = load_result(path, cell.id).get("provenance", {}).get("code_hash")
-            if recorded is not None and recorded != code_hash(cell):
-                stale.append(cell.id)
-    print(f"verified {len(cells)} cells, {bad} differ; {len(stale)} cached results record another code hash")
-    for cid in stale[:20]:
-        print(f"  stale code hash: {cid}")
+            why = key.stale_reason(path, cell, PAPER)
+            if why is not None:
+                stale.append((cell.id, why))
+    print(f"verified {len(cells)} cells, {bad} differ; {len(stale)} cached results are stale")
+    for cid, why in stale[:20]:
+        print(f"  stale: {cid} ({why})")
     return 1 if bad else 0
 
 
@@ -257,7 +270,7 @@ def cmd_beyond(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     from gdir import sources
 
-    sources.watch_plugins()  # a plugin environment's cells hash the bytes of its modules that ran
+    sources.watch_plugins()  # a plugin's modules are recorded when the registry imports them
     parser = _Parser(prog="gdir", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -278,7 +291,7 @@ def main(argv: list[str] | None = None) -> int:
         metavar="FILE",
         help="a file of cell ids, one per line (# comments); may repeat",
     )
-    p.add_argument("--results", default="results", help="results folder (default results)")
+    p.add_argument("--results", default=None, help="results folder (default results, or results-TAG for other options)")
     p.add_argument("--fidelity", default="paper", help="paper (default), clean, or paper-without:QUIRK[,QUIRK]")
     p.add_argument("--runs", type=int, default=None, help="runs per cell (default 100)")
     p.add_argument("--done", help="when every cell is present, write their ids here (atomically)")

@@ -18,8 +18,6 @@ from gdir.cell import (  # noqa: F401  (re-exported)
     CellError,
     agent_has_replay,
     cell_id,
-    cell_modules,
-    code_hash,
     parse_cell,
     validate_agent,
 )

@@ -49,15 +49,24 @@ def _machine() -> dict:
             machine["torch_cpu_capability"] = torch.backends.cpu.get_cpu_capability()
         except (AttributeError, RuntimeError):
             machine["torch_cpu_capability"] = None
+        pin = getattr(sys.modules.get("gdir.agents.ppo"), "KERNEL_PIN", None)
+        if pin is not None:
+            machine["torch_pin"] = dict(pin)
+            machine["torch_threads"] = torch.get_num_threads()
     return machine
 
 
-def provenance(wall_seconds: float, cpu_seconds: float) -> dict:
+def provenance(wall_seconds: float, cpu_seconds: float, key: dict | None = None) -> dict:
+    """The provenance block: gdir, git, Python, the third-party versions of the key (every
+    distribution the cell's code imports, minigrid included; else the usual few), the machine."""
     versions = {"python": platform.python_version()}
-    for name in ("numpy", "gymnasium", "stable_baselines3", "torch"):
-        mod = sys.modules.get(name)
-        if mod is not None:
-            versions[name] = getattr(mod, "__version__", "?")
+    if key is not None:
+        versions.update(key.get("distributions", {}))
+    else:
+        for name in ("numpy", "gymnasium", "stable_baselines3", "torch"):
+            mod = sys.modules.get(name)
+            if mod is not None:
+                versions[name] = getattr(mod, "__version__", "?")
     status = _git("status", "--porcelain", "--", ".")
     return {
         "gdir_version": gdir.__version__,

@@ -38,7 +38,7 @@ ENTRY_POINT_GROUP = "gdir.envs"
 KINDS = ("discrete", "continuous")
 #: Where the paper's records are declared.  A lookup imports only the module that declares the
 #: name it looks up, so that a cell's computation imports the modules of its own families and no
-#: other (``tests/test_sources.py``).  An env id begins with its family's name (``walled-maze``
+#: other (``tests/test_registry.py``).  An env id begins with its family's name (``walled-maze``
 #: for ``walled-maze-10``); an agent key ending in ``-`` is the prefix of a parametrised agent.
 BUILTIN_ENVS = {
     "unwalled-maze": "gdir.envs.maze",
@@ -66,20 +66,6 @@ BUILTIN_AGENTS = {
     ),
     "gdir.agents.ppo_family": ("ppo-discrete", "ppo-continuous"),
 }
-#: The shared code of Algorithm 4 (the evaluation protocol and the cell grammar): part of the
-#: code hash of every cell whose agent family runs it (tabular and Go-Explore; not PPO).
-ALGORITHM4_MODULES = (
-    "gdir/__init__.py",
-    "gdir/rng.py",
-    "gdir/fidelity.py",
-    "gdir/intrinsic.py",
-    "gdir/evaluate.py",
-    "gdir/summary.py",
-    "gdir/cell.py",
-    "gdir/registry.py",
-    "gdir/envs/__init__.py",
-    "gdir/envs/base.py",
-)
 #: An env id is a path component of ``results/``: lowercase letters, digits, hyphens.
 ENV_ID = re.compile(r"[a-z0-9]+(?:-[a-z0-9]+)*")
 
@@ -110,28 +96,15 @@ def _call(ref, *args):
 
 
 def module_path(module: str) -> str:
-    """The path of a module below its import root: ``gdir.envs.maze`` -> ``gdir/envs/maze.py``.
-
-    The form of :func:`gdir.cell.cell_modules` (a package module gives ``.../__init__.py``); a
-    string that already ends in ``.py`` is returned as it is.
-    """
+    """The path of a module below its import root: ``gdir.envs.maze`` -> ``gdir/envs/maze.py``
+    (a package module gives ``.../__init__.py``); a string that already ends in ``.py`` is
+    returned as it is."""
     if module.endswith(".py"):
         return module
     spec = importlib.util.find_spec(module)
     if spec is not None and spec.submodule_search_locations is not None:
         return module.replace(".", "/") + "/__init__.py"
     return module.replace(".", "/") + ".py"
-
-
-def source_file(path: str):
-    """The file of a module path (``byo_pkg/envs.py``) on ``sys.path``, without importing it."""
-    from pathlib import Path
-
-    module = path.removesuffix(".py").removesuffix("/__init__").replace("/", ".")
-    spec = importlib.util.find_spec(module)
-    if spec is None or spec.origin is None:
-        raise RegistryError(f"module {module!r} (of {path!r}) is not importable")
-    return Path(spec.origin)
 
 
 # --- records ---------------------------------------------------------------------------------
@@ -177,15 +150,14 @@ class EnvFamily:
     """The family's name in the paper's words: ``Walled Maze``, ``Towers of Hanoi``."""
     gdir: str
     """The goal-directed intrinsic reward (GDIR) of the family, in words (Tables 6 and 7)."""
-    modules: tuple[str, ...]
-    """The modules (``gdir/envs/maze.py`` or ``gdir.envs.maze``) an environment of the family runs:
-    with the agent's and the shared evaluation code they make a cell's code hash."""
+    modules: tuple[str, ...] = ()
+    """The modules (``gdir/envs/maze.py`` or ``gdir.envs.maze``) whose metadata Tables 6 and 7
+    print for the family (the spec tables' inputs).  A cell's key is not declared: it is what
+    its computation loads (:mod:`gdir.key`)."""
     order: int | None = None
     """Position in the paper's environment order (Tables 8-38); None: after the paper's, by name."""
     instance: InstanceSuffix | None = None
     """The instance suffix, or None: one instance (fixed structure and start)."""
-    instance_modules: tuple[str, ...] = ()
-    """Modules that only instances S >= 2 run (added to those cells' code hash)."""
     env_label: Callable[[tuple], str] | str | None = None
     """``params -> str``: an environment's name in figures (``Walled Maze 100x100``); default:
     the label and the id's parameters."""
@@ -251,20 +223,18 @@ class EnvFamily:
 
 @dataclass(frozen=True)
 class AgentFamily:
-    """An agent family: the protocol and the code its cells run (the code hash)."""
+    """An agent family: how its cells are computed."""
 
     name: str
     """``tabular``, ``go-explore`` or ``ppo``."""
     label: str
     """In words: ``Tabular``, ``Go-Explore``, ``PPO``."""
-    modules: tuple[str, ...]
-    """The family's own modules (module paths or dotted names)."""
-    common: tuple[str, ...]
-    """The shared evaluation code its cells run (Algorithm 4, the summary, ...)."""
-    grammar: bool = True
-    """Whether the cells' code hash covers the module that declares the env family (its parse and
-    build).  False for PPO: those sets hash only the PPO protocol, the environment and the
-    summary, so that hours of CPU are not thrown away for an edit that cannot change them."""
+    compute: Callable[[Any], dict] | str | None = None
+    """``cell -> result document`` for a family with a protocol of its own (PPO's first-solve
+    sets; a ``"module:attr"`` string imported on first use), or None: Algorithm 4."""
+    quirks: bool = True
+    """Whether the fidelity (the paper's quirks) applies; a family without quirks records
+    fidelity ``paper`` whatever is asked."""
     order: int = 0
     source: str = ""
 

@@ -34,13 +34,6 @@ ALLOWED = {
     "gdir/claims/*.py": "the claims' sentences and the cells each claim reads",
     "gdir/quirks.py": "the paper's quirks and the cells each touches",
 }
-#: Literals a module may still spell, exactly these and no other, and why.  gdir/cell.py is in
-#: every Algorithm 4 cell's code hash, and the committed results were computed with its bytes as
-#: they are: its re-exported lists ask the registry by family name.  The test fails when an entry
-#: is no longer needed, so the next edit of cell.py removes it.
-PENDING = {
-    "gdir/cell.py": {"tabular", "go-explore", "ppo"},
-}
 ID = re.compile(r"[a-z0-9]+(?:-[a-z0-9]+)*")
 
 
@@ -103,10 +96,6 @@ def _modules() -> list[str]:
 @pytest.mark.parametrize("rel", [m for m in _modules() if not _allowed(m)])
 def test_no_module_spells_a_family_or_agent_name(rel):
     found = offences((REPO / rel).read_text(), _names())
-    pending = PENDING.get(rel, set())
-    if pending:
-        assert {text for _, text, _ in found} >= pending, f"{rel}: PENDING lists names it no longer spells"
-        found = [f for f in found if f[1] not in pending]
     assert not found, f"{rel} spells registry names (take them from gdir.registry): " + "; ".join(
         f"line {line}: {text!r} ({name})" for line, text, name in found
     )

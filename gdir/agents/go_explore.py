@@ -272,17 +272,9 @@ def make_random_range(cell, fidelity: Fidelity = PAPER) -> GoExploreAgent:
 
 
 def _register() -> None:
-    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
+    from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
-    register_agent_family(
-        AgentFamily(
-            name="go-explore",
-            label="Go-Explore",
-            modules=("gdir/agents/go_explore.py", "gdir/agents/replay.py", "gdir/agents/trajectory.py"),
-            common=ALGORITHM4_MODULES,
-            order=2,
-        )
-    )
+    register_agent_family(AgentFamily(name="go-explore", label="Go-Explore", order=2))
     colours = {"go-explore": "#9467bd", "go-explore-count": "#1f77b4", "explore-count": "#d62728"}
     labels = {"go-explore": "Go-Explore", "go-explore-count": "Go-Explore-Count", "explore-count": "Explore-Count"}
     order = 6

@@ -136,17 +136,9 @@ def make_q(cell, fidelity) -> QAgent:
 
 
 def _register() -> None:
-    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
+    from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
-    register_agent_family(
-        AgentFamily(
-            name="tabular",
-            label="Tabular",
-            modules=("gdir/agents/tabular.py", "gdir/agents/trajectory.py"),
-            common=ALGORITHM4_MODULES,
-            order=1,
-        )
-    )
+    register_agent_family(AgentFamily(name="tabular", label="Tabular", order=1))
     for order, (name, label, colour, make, test) in enumerate(
         (
             ("random", "Random", "#7f7f7f", make_random, False),

@@ -1,10 +1,8 @@
 """The registry records of Cart Pole and Mountain Car (Table 7).
 
-They live here, not in :mod:`gdir.envs.classic`, because the PPO sets' code hash covers that
-module byte for byte (``gdir/summary.py``, ``gdir/envs/classic.py``, ``gdir/agents/ppo.py``:
-1.7 CPU-hours to recompute): declaring the families there would change it.  The PPO agent
-family hashes no grammar module (:attr:`gdir.registry.AgentFamily.grammar`), so this module is
-part of the code hash of the Algorithm 4 cells on these environments only.
+They live here, not in :mod:`gdir.envs.classic`, so that listing or parsing the env ids
+imports neither gymnasium nor numpy: the builders are named by strings, imported when an
+environment is built.
 """
 
 from __future__ import annotations
@@ -66,7 +64,6 @@ register_env(
         modules=("gdir/envs/classic.py",),
         order=5,
         instance=_START,
-        instance_modules=("gdir/envs/instances.py",),
         env_label=lambda p: f"Cart Pole {p[0]}{'R' if p[1] else ''}",
         env_title=lambda p: f"Cart Pole with {p[0]} timesteps{' and repeated states' if p[1] else ''} (binary reward)",
         fields=lambda p: {"size": p[0], "repeated": p[1]},
@@ -85,7 +82,6 @@ register_env(
         modules=("gdir/envs/classic.py",),
         order=6,
         instance=_START,
-        instance_modules=("gdir/envs/instances.py",),
         env_label=lambda p: "Mountain Car" + (" (repeated actions)" if p[0] else ""),
         env_title=lambda p: (
             "Mountain Car with 10 repeated actions (binary reward)" if p[0] else "Mountain Car (binary reward)"

@@ -17,7 +17,6 @@ rule cell:
     input:
         cell_code_inputs,
     params:
-        code_hash=cell_code_hash,
         fidelity=FIDELITY,
         runs=RUNS,
     wildcard_constraints:
@@ -70,7 +69,6 @@ if config["compute_ppo"]:
         input:
             cell_code_inputs,
         params:
-            code_hash=cell_code_hash,
             fidelity=FIDELITY,
             runs=RUNS,
         wildcard_constraints:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from gdir import experiments as ex
 from gdir.fidelity import Fidelity
+from gdir.results import results_tag
 
 FIDELITY = Fidelity.parse(config["fidelity"]).name
 #: Env ids beyond the paper (config `extra_envs`): any registered family, a plugin's included
@@ -18,7 +19,7 @@ BEYOND_LIMITS = config.get("beyond_limits", {})
 ex.beyond_sizes(EXTRA_ENVS, config["robustness_seeds"], config["robustness_instances"], BEYOND_LIMITS)
 RUNS = config["runs"]
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
-TAG = "" if DEFAULT else f"-{FIDELITY.replace(':', '_').replace(',', '+')}-r{RUNS}"
+TAG = results_tag(FIDELITY, RUNS)
 RESULTS = f"results{TAG}"
 TABLES = f"paper_tables{TAG}"
 CELL_PATTERN = r"[a-z0-9-]+/[a-z0-9-]+/(?:no-)?replay/trial-[0-9]+"
@@ -37,20 +38,21 @@ def result_file(cell):
     return f"{RESULTS}/{cell.id}.json"
 
 
-_HASHES = {}
+_STALE = {}
 
 
-def code_hash_of(cell):
-    """gdir.cell.code_hash of a cell, computed once per set of modules."""
-    modules = ex.cell_modules(cell)
-    if modules not in _HASHES:
-        _HASHES[modules] = ex.code_hash(cell)
-    return _HASHES[modules]
+def stale_reason_of(path, cell, fidelity=None):
+    """Why the result at ``path`` must be computed (None: current): gdir.key.stale_reason, the one
+    staleness rule of gdir run, run-many and the library, once per file and plan."""
+    from dataclasses import replace
 
+    from gdir.key import stale_reason
 
-def cell_code_hash(wildcards):
-    """Content hash of the gdir modules the cell depends on (gdir.cell.cell_modules)."""
-    return code_hash_of(ex.parse_cell(wildcards.cell))
+    key = str(path)
+    if key not in _STALE:
+        fid = Fidelity.parse(fidelity or FIDELITY)
+        _STALE[key] = stale_reason(Path(path), replace(cell, runs=RUNS if fidelity is None else ex.RUNS), fid)
+    return _STALE[key]
 
 
 _PROVENANCE = {}
@@ -68,55 +70,52 @@ def recorded_provenance(path):
     return _PROVENANCE[key]
 
 
-def recorded_code_hash(path):
-    """provenance.code_hash of an existing result file (None if unreadable or absent)."""
-    return recorded_provenance(path).get("code_hash")
-
-
-#: Stamps of code hashes whose cached results are stale (see cell_code_inputs; gitignored).
+#: Stamps that stale results read (see cell_code_inputs; gitignored): one folder per planning
+#: process, made before Snakemake lists it.
 CODE_STAMPS = "logs/code-changed"
 _STAMPED = {}
 
 
-def code_stamp(current, stale_result):
-    """logs/code-changed/<hash>/stamp: written once per Snakemake process (new content), and
+def code_stamp(stale_result):
+    """logs/code-changed/<planned>/stamp: written once per Snakemake process (new content), and
     newer than every stale result that reads it (even one with a time in the future).  A folder
-    per hash: Snakemake lists a folder once while it plans, and a file written later into a
-    listed folder reads as missing (two stale cells of different code, one plan)."""
-    stamp = Path(CODE_STAMPS) / current / "stamp"
-    if current not in _STAMPED:
+    of its own: Snakemake lists a folder once while it plans, and a file written later into a
+    listed folder reads as missing."""
+    if "stamp" not in _STAMPED:
+        planned = time.time_ns()
+        stamp = Path(CODE_STAMPS) / str(planned) / "stamp"
         stamp.parent.mkdir(parents=True, exist_ok=True)
         # Unique content: Snakemake also compares checksums of small inputs it has seen before.
-        stamp.write_text(f"results recording another code hash than {current}; planned at {time.time_ns()}\n")
-        _STAMPED[current] = str(stamp)
+        stamp.write_text(f"results whose key is not what the code would compute now; planned at {planned}\n")
+        _STAMPED["stamp"] = stamp
+    stamp = _STAMPED["stamp"]
     newest = stale_result.stat().st_mtime
     if stamp.stat().st_mtime <= newest:
         os.utime(stamp, (newest + 1, newest + 1))
-    return _STAMPED[current]
+    return str(stamp)
 
 
 def cell_code_inputs(wildcards):
-    """Invalidation by content: a cell is stale when its result was made by other code.
+    """Invalidation by content: a cell is stale when its result's key is not what the code,
+    the versions and the cell record would give now (gdir.key.stale_reason).
 
     A cell has no source files as inputs: their modification times say nothing (a checkout,
     a branch switch or `touch` changes them, and a fresh clone writes them in any order).
-    Instead, when the result exists and its provenance.code_hash differs from the hash of the
-    modules the cell depends on now (gdir.cell.cell_modules), the cell reads a stamp written
-    while planning, newer than every result, so the cell reruns; otherwise it has no input and
-    an existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
+    Instead, when the result exists and is stale, the cell reads a stamp written while
+    planning, newer than every result, so the cell reruns; otherwise it has no input and an
+    existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
     long-used checkout plan the same (the default profile sets `rerun-triggers: mtime`).
     """
     return stale_code_inputs(Path(f"{RESULTS}/{wildcards.cell}.json"), wildcards)
 
 
-def stale_code_inputs(path, wildcards):
-    """The stamp a cached result at ``path`` reads when other code made it (cell_code_inputs)."""
+def stale_code_inputs(path, wildcards, fidelity=None):
+    """The stamp a cached result at ``path`` reads when it is stale (cell_code_inputs)."""
     if not path.exists():
         return []
-    current = cell_code_hash(wildcards)
-    if recorded_code_hash(path) == current:
+    if stale_reason_of(path, ex.parse_cell(wildcards.cell), fidelity) is None:
         return []
-    return [code_stamp(current, path)]
+    return [code_stamp(path)]
 
 
 def cell_runtime(wildcards):
@@ -192,8 +191,8 @@ def claims_paper_files(wildcards):
 
 
 def clean_code_inputs(wildcards):
-    """cell_code_inputs (common.smk) for a clean result: stale when made by other code."""
-    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards)
+    """cell_code_inputs (common.smk) for a clean result: stale when its key is not current."""
+    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards, "clean")
 
 
 # --- robustness study (workflow/rules/robustness.smk) ---
@@ -376,14 +375,14 @@ def _estimate(root):
     return estimate
 
 
-def _status(root):
+def _status(root, fidelity):
     from gdir.shards import MISSING, STALE
 
     def status(cid):
         path = Path(f"{root}/{cid}.json")
         if not path.exists():
             return MISSING
-        return None if recorded_code_hash(path) == code_hash_of(ex.parse_cell(cid)) else STALE
+        return None if stale_reason_of(path, ex.parse_cell(cid), fidelity) is None else STALE
 
     return status
 
@@ -410,7 +409,7 @@ def planner(root):
             return None
         _PLANNERS[root] = Planner(
             readers,
-            _status(root),
+            _status(root, None if root == RESULTS else fidelity),
             _estimate(root),
             _plain_env,
             lazy=lazy,
