@@ -5,7 +5,8 @@ Bad input exits with code 2 and one line naming the offending part and the valid
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
 line naming the file and the broken field, never a traceback; so does ``gdir run`` when a
 module of the cell changed on disk while it computed (:class:`gdir.sources.SourcesChanged`:
-nothing is written).
+nothing is written), and when the cell's environment breaks the environment contract
+(:class:`gdir.envs.base.ContractError`, naming the env, the state and the rule: nothing is written).
 """
 
 from __future__ import annotations
@@ -376,12 +377,13 @@ def main(argv: list[str] | None = None) -> int:
 
     args = parser.parse_args(argv)
     args.argv = sys.argv[1:] if argv is None else list(argv)
+    from gdir.envs.base import ContractError
     from gdir.results import ResultError
     from gdir.sources import SourcesChanged
 
     try:
         return args.func(args)
-    except (ResultError, SourcesChanged) as exc:
+    except (ResultError, SourcesChanged, ContractError) as exc:
         print(f"gdir: error: {exc}", file=sys.stderr)
         return 1
 
