@@ -10,6 +10,16 @@ next to the code they describe:
 - an :class:`AgentSpec` and its :class:`AgentFamily` in the agent modules
   (``gdir/agents/tabular.py``, ``go_explore.py``; PPO in ``gdir/agents/ppo_family.py``).
 
+How a record is shown is not declared there: labels, short labels, colours, accents, the
+paper's order, titles and the words of Tables 6-7 of gdir's records (the paper's and the
+plugins shipped in ``gdir/envs/``) live in one data module, :mod:`gdir.presentation`, which no
+cell's computation imports (a result's key is what its computation loads, :mod:`gdir.key`), so
+a relabel stales nothing.  The records' presentation attributes (:data:`PRESENTED`) read it on
+first access.  The rule for a record's presentation value: the value the record was built with
+if it is not None (a user's plugin passes its labels in its records, as before), else the one
+:mod:`gdir.presentation` gives for the record's name, else a default (the name for a label,
+after the paper's for the order, none for the rest).
+
 A user's package registers more environments through the entry-point group ``gdir.envs``
 (``[project.entry-points."gdir.envs"]`` in its ``pyproject.toml``, value ``"pkg.module:func"``
 or ``"pkg.module"``): the entry point is loaded the first time a lookup meets a name that no
@@ -23,6 +33,7 @@ A lookup of an unknown name fails with :class:`RegistryError` (an unknown env id
 
 from __future__ import annotations
 
+import copy
 import difflib
 import importlib
 import importlib.util
@@ -107,11 +118,77 @@ def module_path(module: str) -> str:
     return module.replace(".", "/") + ".py"
 
 
+# --- presentation: read from gdir.presentation on first access ------------------------------------
+
+#: The presentation attributes of each record class, with the default where neither the record
+#: nor :mod:`gdir.presentation` gives one.
+PRESENTED: dict[str, dict[str, Any]] = {
+    "EnvFamily": {"label": None, "gdir": "", "order": None, "env_label": None, "env_title": None},
+    "InstanceSuffix": {"varies": ""},
+    "AgentFamily": {"label": None, "order": 0},
+    "AgentSpec": {"label": None, "colour": "k", "order": 1000, "short_label": None, "accent": None},
+}
+
+
+def _presentation(record) -> dict:
+    """The :mod:`gdir.presentation` entry of a record (imported here, on first use)."""
+    from gdir import presentation
+
+    kind = type(record).__name__
+    if kind == "InstanceSuffix":
+        entry = presentation.ENV_FAMILIES.get(record.family or "", {})
+        return {"varies": entry["instance"]} if "instance" in entry else {}
+    table = {"EnvFamily": presentation.ENV_FAMILIES, "AgentFamily": presentation.AGENT_FAMILIES}
+    return table.get(kind, presentation.AGENTS).get(record.name, {})
+
+
+class _Shown:
+    """A presentation attribute: the record's own value (``vars(record)``) unless None, else
+    :mod:`gdir.presentation`'s, else the default of :data:`PRESENTED` (a label: the name)."""
+
+    def __init__(self, name: str, default) -> None:
+        self.name, self.default = name, default
+
+    def __get__(self, record, owner=None):
+        if record is None:
+            return None  # the dataclass default of the field
+        value = record.__dict__.get(self.name)
+        if value is None:
+            value = _presentation(record).get(self.name)
+        if value is None:
+            value = record.name if self.name == "label" else self.default
+        return value
+
+    def __set__(self, record, value) -> None:
+        record.__dict__[self.name] = value
+
+
+class _Record:
+    """Equality, hash and repr over the values a record was built with (``vars``), so that
+    registering, comparing or printing a record never reads :mod:`gdir.presentation`."""
+
+    def __eq__(self, other) -> bool:
+        return type(self) is type(other) and vars(self) == vars(other)
+
+    def __hash__(self) -> int:
+        return hash((type(self).__name__, tuple(sorted((k, repr(v)) for k, v in vars(self).items()))))
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({', '.join(f'{k}={v!r}' for k, v in vars(self).items())})"
+
+
+def _install(cls):
+    for name, default in PRESENTED[cls.__name__].items():
+        setattr(cls, name, _Shown(name, default))
+    return cls
+
+
 # --- records ---------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class InstanceSuffix:
+@_install
+@dataclass(frozen=True, eq=False, repr=False)
+class InstanceSuffix(_Record):
     """What an env id's instance suffix ``-{letter}S`` varies (the robustness study).
 
     Instance 1 is the plain id (the paper's own); ``S >= 2`` names another.
@@ -119,21 +196,29 @@ class InstanceSuffix:
 
     letter: str
     """One lowercase letter: ``l`` (layout), ``s`` (start state), ..."""
-    varies: str
-    """What instance S changes, in words (rendered in documentation and listings)."""
+    varies: str | None = None
+    """What instance S changes, in words (rendered in documentation and listings); presented
+    (:data:`PRESENTED`): None reads the family's ``instance`` in :mod:`gdir.presentation`."""
     check_reachable: bool = False
     """Skip instances whose goal cannot be reached from the start (breadth first search over the
     environment's graph): for drawn layouts that can wall the goal in."""
+    family: str | None = None
+    """The family whose suffix this is (set by its :class:`EnvFamily`; :attr:`varies` reads it)."""
 
 
-@dataclass(frozen=True)
-class EnvFamily:
+@_install
+@dataclass(frozen=True, eq=False, repr=False)
+class EnvFamily(_Record):
     """An environment family of the cell grammar: its ids, how to build one, how to name it.
 
     ``parse(env_id)`` returns the id's parameters (a tuple) when the id is of this family, None
     when it is not, and raises :class:`EnvIdError` (naming the id) when it is of this family but
     invalid.  ``build(params, instance)`` returns a new environment (the contract of
     :mod:`gdir.envs.base`).  Either may be a ``"module:attr"`` string.
+
+    ``label``, ``gdir``, ``order``, ``env_label`` and ``env_title`` are presented
+    (:data:`PRESENTED`): given as None (the paper's records), they are read from
+    :mod:`gdir.presentation` on first access; a plugin may pass them.
     """
 
     name: str
@@ -146,9 +231,9 @@ class EnvFamily:
     """``(params, instance) -> environment``; instance 1 is the plain id."""
     kind: str
     """``discrete`` (a :class:`gdir.envs.base.Graph`) or ``continuous``."""
-    label: str
-    """The family's name in the paper's words: ``Walled Maze``, ``Towers of Hanoi``."""
-    gdir: str
+    label: str | None = None
+    """The family's name in the paper's words: ``Walled Maze``, ``Towers of Hanoi`` (default: the name)."""
+    gdir: str | None = None
     """The goal-directed intrinsic reward (GDIR) of the family, in words (Tables 6 and 7)."""
     modules: tuple[str, ...] = ()
     """The modules (``gdir/envs/maze.py`` or ``gdir.envs.maze``) whose metadata Tables 6 and 7
@@ -182,6 +267,10 @@ class EnvFamily:
             raise RegistryError(f"env family {self.name!r}: kind {self.kind!r}; valid: {', '.join(KINDS)}")
         if self.instance is not None and not re.fullmatch(r"[a-z]", self.instance.letter):
             raise RegistryError(f"env family {self.name!r}: instance letter must be one lowercase letter")
+        if self.instance is not None and self.instance.family is None:
+            own = copy.copy(self.instance)
+            object.__setattr__(own, "family", self.name)
+            object.__setattr__(self, "instance", own)
 
     @property
     def full_pattern(self) -> str:
@@ -221,13 +310,17 @@ class EnvFamily:
         return tuple(params) if self.sort_key is None else tuple(_call(self.sort_key, params))
 
 
-@dataclass(frozen=True)
-class AgentFamily:
-    """An agent family: how its cells are computed."""
+@_install
+@dataclass(frozen=True, eq=False, repr=False)
+class AgentFamily(_Record):
+    """An agent family: how its cells are computed.
+
+    ``label`` and ``order`` are presented (:data:`PRESENTED`, :mod:`gdir.presentation`).
+    """
 
     name: str
     """``tabular``, ``go-explore`` or ``ppo``."""
-    label: str
+    label: str | None = None
     """In words: ``Tabular``, ``Go-Explore``, ``PPO``."""
     compute: Callable[[Any], dict] | str | None = None
     """``cell -> result document`` for a family with a protocol of its own (PPO's first-solve
@@ -235,25 +328,31 @@ class AgentFamily:
     quirks: bool = True
     """Whether the fidelity (the paper's quirks) applies; a family without quirks records
     fidelity ``paper`` whatever is asked."""
-    order: int = 0
+    order: int | None = None
     source: str = ""
 
 
-@dataclass(frozen=True)
-class AgentSpec:
-    """An agent of the cell grammar: its family, its names, its colour and its twins."""
+@_install
+@dataclass(frozen=True, eq=False, repr=False)
+class AgentSpec(_Record):
+    """An agent of the cell grammar: its family, its names, its colour and its twins.
+
+    ``label``, ``colour``, ``order``, ``short_label`` and ``accent`` are presented
+    (:data:`PRESENTED`): given as None (the paper's records), they are read from
+    :mod:`gdir.presentation` on first access; a plugin may pass them.
+    """
 
     name: str
     """Agent id (``explore-count-gdir``), or for a parametrised agent the id pattern in words
     (``explore-count-random-R``)."""
     family: str
     """The :class:`AgentFamily` name."""
-    label: str
+    label: str | None = None
     """The paper's row label (``Go-Explore-Count GDIR``, ``PPO (Discretized State)``); for a
     parametrised agent a format string over its parameters (``Explore-Count random [-{R},0]``)."""
-    colour: str
+    colour: str | None = None
     """Matplotlib colour of the agent in every figure; a GDIR agent shares its twin's hue."""
-    order: int
+    order: int | None = None
     """Position in the paper's agent order (the rows of Tables 8-19, then the rest)."""
     applies_to: tuple[str, ...] = KINDS
     """The environment kinds the agent runs on."""
@@ -390,9 +489,9 @@ def _source() -> str:
 
 
 def _add(table: dict, record, what: str):
-    from dataclasses import replace
-
-    record = replace(record, source=record.source or _source())
+    # A copy, not dataclasses.replace: that reads every field, the presented ones included.
+    record, source = copy.copy(record), record.source or _source()
+    object.__setattr__(record, "source", source)
     old = table.get(record.name)
     if old is not None and old != record:
         raise RegistryError(f"{what} {record.name!r} is already registered (by {old.source})")

@@ -9,29 +9,10 @@ from __future__ import annotations
 
 from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
+# Labels, colours and order: gdir/presentation.py (no cell's computation imports it).
 register_agent_family(
     # Tables 36 and 39: PPO under the first-solve protocol, not Algorithm 4; it has no quirks.
-    AgentFamily(name="ppo", label="PPO", compute="gdir.agents.ppo:run_ppo_cell", quirks=False, order=3)
+    AgentFamily(name="ppo", compute="gdir.agents.ppo:run_ppo_cell", quirks=False)
 )
-register_agent(
-    AgentSpec(
-        "ppo-discrete",
-        "ppo",
-        "PPO (Discretized State)",
-        "#2ca02c",
-        13,
-        applies_to=("continuous",),
-        short_label="PPO (discrete)",
-    )
-)
-register_agent(
-    AgentSpec(
-        "ppo-continuous",
-        "ppo",
-        "PPO (Continuous State)",
-        "#98df8a",
-        14,
-        applies_to=("continuous",),
-        short_label="PPO (continuous)",
-    )
-)
+register_agent(AgentSpec("ppo-discrete", "ppo", applies_to=("continuous",)))
+register_agent(AgentSpec("ppo-continuous", "ppo", applies_to=("continuous",)))

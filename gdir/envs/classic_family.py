@@ -12,7 +12,7 @@ import re
 from gdir.registry import EnvFamily, EnvIdError, InstanceSuffix, register_env
 
 _N = r"(0|[1-9][0-9]*)"
-_START = InstanceSuffix("s", "the start state: where gymnasium's own reset(seed=S) puts it instead of the forced start")
+_START = InstanceSuffix("s")
 
 
 def parse_cartpole(env_id: str) -> tuple | None:
@@ -52,6 +52,7 @@ def build_mountaincar(params: tuple, instance: int):
     return MountainCar(*params)
 
 
+# Labels, order, titles and the words of Table 7: gdir/presentation.py (no cell's computation imports it).
 register_env(
     EnvFamily(
         name="cartpole",
@@ -59,13 +60,8 @@ register_env(
         parse=parse_cartpole,
         build=build_cartpole,
         kind="continuous",
-        label="Cart Pole",
-        gdir="-0.5|x_c|/2.4 - 0.5|p_theta|/0.2095",
         modules=("gdir/envs/classic.py",),
-        order=5,
         instance=_START,
-        env_label=lambda p: f"Cart Pole {p[0]}{'R' if p[1] else ''}",
-        env_title=lambda p: f"Cart Pole with {p[0]} timesteps{' and repeated states' if p[1] else ''} (binary reward)",
         fields=lambda p: {"size": p[0], "repeated": p[1]},
         examples=("cartpole-50", "cartpole-50r", "cartpole-100", "cartpole-100r", "cartpole-175", "cartpole-175r"),
     )
@@ -77,15 +73,8 @@ register_env(
         parse=parse_mountaincar,
         build=build_mountaincar,
         kind="continuous",
-        label="Mountain Car",
-        gdir="x - 0.5",
         modules=("gdir/envs/classic.py",),
-        order=6,
         instance=_START,
-        env_label=lambda p: "Mountain Car" + (" (repeated actions)" if p[0] else ""),
-        env_title=lambda p: (
-            "Mountain Car with 10 repeated actions (binary reward)" if p[0] else "Mountain Car (binary reward)"
-        ),
         fields=lambda p: {"repeated": p[0]},
         examples=("mountaincar", "mountaincar-repeat"),
     )
