@@ -58,6 +58,9 @@ class ContractError(ValueError):
     """An environment that breaks the contract (:data:`RULES`): one line naming the
     environment, the state and the rule.  Its arguments survive pickling."""
 
+    one_line = True
+    """Its message is the whole explanation: a failed cell shows it without a traceback."""
+
     def __init__(self, env: str, state: Any, rule: str, detail: str = "") -> None:
         super().__init__(env, state, rule, detail)
         self.env, self.state, self.rule, self.detail = env, state, rule, detail

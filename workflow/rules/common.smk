@@ -18,6 +18,28 @@ EXTRA_ENVS = [ex.extra_env(e) for e in config.get("extra_envs", [])]
 BEYOND_LIMITS = config.get("beyond_limits", {})
 ex.beyond_sizes(EXTRA_ENVS, config["robustness_seeds"], config["robustness_instances"], BEYOND_LIMITS)
 RUNS = config["runs"]
+
+
+def _options_tag(prefix, names):
+    """"" when the config's values of ``names`` are the shipped ones (workflow/config.yaml), else
+    ``-{prefix}-{digest}``: a run with other options writes tagged outputs beside the shipped ones."""
+    import hashlib
+
+    import yaml
+
+    shipped = yaml.safe_load(Path("workflow/config.yaml").read_text())
+    values = {n: config.get(n) for n in names}
+    if values == {n: shipped.get(n) for n in names}:
+        return ""
+    text = json.dumps(values, sort_keys=True, default=str)
+    return f"-{prefix}-{hashlib.sha256(text.encode()).hexdigest()[:8]}"
+
+
+#: Options of the derived analyses (the keys of their outputs with their code and inputs).
+ROBUSTNESS_OPTIONS = ("robustness_seeds", "robustness_instances")
+BEYOND_OPTIONS = ("extra_envs", "robustness_seeds", "robustness_instances", "beyond_limits")
+ROBUSTNESS_TAG = _options_tag("robustness", ROBUSTNESS_OPTIONS)
+BEYOND_TAG = _options_tag("beyond", BEYOND_OPTIONS)
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
 TAG = results_tag(FIDELITY, RUNS)
 RESULTS = f"results{TAG}"
@@ -300,14 +322,21 @@ def beyond_inputs(wildcards):
 def beyond_files():
     """The beyond rule's outputs: paper_tables*/beyond.{md,tex}, paper_figures*/beyond.{png,pdf}
     (FIGURES: figures_common.smk)."""
-    return [f"{TABLES}/beyond.md", f"{TABLES}/beyond.tex", f"{FIGURES}/beyond.png", f"{FIGURES}/beyond.pdf"]
+    return [
+        f"{TABLES}{BEYOND_TAG}/beyond.md",
+        f"{TABLES}{BEYOND_TAG}/beyond.tex",
+        f"{FIGURES}{BEYOND_TAG}/beyond.png",
+        f"{FIGURES}{BEYOND_TAG}/beyond.pdf",
+    ]
 
 
 def beyond_report_files():
     """The files the report's rule `figures` adds with extra envs, the beyond outputs and the
     page of beyond.md, or none without them (the paper's report is unchanged).  (No rule name
     and colon on one line: snakemake --lint reads that as a rule beside these functions.)"""
-    return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if EXTRA_ENVS else []
+    if not EXTRA_ENVS:
+        return []
+    return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if not BEYOND_TAG else beyond_files()
 
 
 # --- shards: many cells in one job (gdir/shards.py; rule shard in workflow/rules/cells.smk) ---
@@ -515,20 +544,48 @@ _DERIVED = {}
 _DERIVED_STAMPED = {}
 
 
+#: The configuration each kind of derived output depends on: part of its key with its code.
+DERIVED_CONFIG = {"robustness": ROBUSTNESS_OPTIONS, "beyond": BEYOND_OPTIONS}
+
+
+def _entry_point_modules():
+    """gdir's own modules registered through its plugin entry points (the registry imports them
+    by name, which the import graph cannot see)."""
+    from importlib.metadata import entry_points
+
+    from gdir.sources import PLUGIN_GROUPS
+
+    names = set()
+    for group in PLUGIN_GROUPS:
+        for ep in entry_points(group=group):
+            name = ep.value.partition(":")[0].strip()
+            if name.split(".")[0] == "gdir":
+                names.add(name)
+    return sorted(names)
+
+
 def derived_modules(kind):
     """Repository-relative paths of the gdir modules (and data files) a derived command of
-    ``kind`` can import (read)."""
+    ``kind`` can import (read): the import graph of its command and of gdir's entry points."""
     if kind not in _DERIVED:
-        closure = import_closure(DERIVED_CODE[kind])
+        closure = import_closure([*DERIVED_CODE[kind], *_entry_point_modules()])
         _DERIVED[kind] = tuple(sorted({*closure, *package_data(closure)}))
     return _DERIVED[kind]
 
 
 def derived_code_hash(kind):
-    """Content hash of derived_modules(kind) as they are now (a rule's params.code_hash)."""
+    """The key of a derived output of ``kind``: the content hash of derived_modules(kind) as they
+    are now and of the configuration it depends on (DERIVED_CONFIG); a rule's params.code_hash."""
     key = ("hash", kind)
     if key not in _DERIVED:
-        _DERIVED[key] = hash_files(derived_modules(kind))
+        code = hash_files(derived_modules(kind))
+        options = {n: config.get(n) for n in DERIVED_CONFIG.get(kind, ())}
+        if options:
+            import hashlib
+
+            text = code + json.dumps(options, sort_keys=True, default=str)
+            code = hashlib.sha256(text.encode()).hexdigest()[:16]
+        _DERIVED[key] = code
     return _DERIVED[key]
 
 
