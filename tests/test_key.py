@@ -412,3 +412,40 @@ def test_sources_edited_while_a_cell_computes_are_read_again(tmp_path):
     doc = json.loads((tmp_path / "results" / f"{cid}.json").read_text())
     now = key.source_hash((site / "selfedit_envs" / "envs.py").read_bytes())
     assert doc["provenance"]["key"]["modules"]["selfedit_envs/envs.py"] == now
+
+
+# --- PPO: every module in its key, the same runs under any kernel set the environment asks for -----------
+
+
+@pytest.mark.integration
+def test_every_module_a_ppo_set_loads_is_in_its_key(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    doc = _computed(PPO, 1)
+    _check_every_module(doc, PPO, 1, tmp_path)
+    assert {"torch", "stable-baselines3", "gymnasium", "numpy"} <= set(doc["provenance"]["key"]["distributions"])
+    machine = doc["provenance"]["machine"]
+    assert machine["torch_cpu_capability"] == "DEFAULT" and machine["torch_pin"]["ATEN_CPU_CAPABILITY"] == "default"
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("cid", ["acrobot/ppo-discrete/no-replay/trial-0", "acrobot/ppo-continuous/no-replay/trial-0"])
+def test_ppo_runs_on_acrobot(tmp_path, cid):
+    pytest.importorskip("stable_baselines3")
+    out = run_gdir("run", cid, "--runs", "1", "--out", str(tmp_path / "a.json"), cwd=tmp_path, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert json.loads((tmp_path / "a.json").read_text())["summary"]["runs"] == 1
+
+
+@pytest.mark.integration
+def test_a_ppo_set_is_the_same_under_any_kernel_set_the_environment_asks_for(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    runs = {}
+    for capability in ("avx2", "default"):
+        env = checkout_env({**os.environ, "ATEN_CPU_CAPABILITY": capability})
+        out = subprocess.run(
+            [sys.executable, "-m", "gdir.cli", "run", PPO, "--runs", "3", "--out", str(tmp_path / f"{capability}.json")],
+            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900,
+        )
+        assert out.returncode == 0, out.stderr
+        runs[capability] = json.loads((tmp_path / f"{capability}.json").read_text())["runs_detail"]
+    assert runs["avx2"] == runs["default"]
