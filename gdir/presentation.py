@@ -51,7 +51,9 @@ ENV_FAMILIES: dict[str, dict] = {
         "label": "Cart Pole",
         "order": 5,
         "env_label": lambda p: f"Cart Pole {p[0]}{'R' if p[1] else ''}",
-        "env_title": lambda p: f"Cart Pole with {p[0]} timesteps{' and repeated states' if p[1] else ''} (binary reward)",
+        "env_title": lambda p: (
+            f"Cart Pole with {p[0]} timesteps{' and repeated states' if p[1] else ''} (binary reward)"
+        ),
         "gdir": "-0.5|x_c|/2.4 - 0.5|p_theta|/0.2095",
         "instance": "the start state: where gymnasium's own reset(seed=S) puts it instead of the forced start",
     },
