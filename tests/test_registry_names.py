@@ -1,7 +1,8 @@
 """No module of gdir/ names an environment family or an agent, except where the names live.
 
 The registry (:mod:`gdir.registry`) holds every fact about a family or an agent; the records
-are declared in the environment and agent modules; the paper's own data names them too: the
+are declared in the environment and agent modules, and shown as gdir/presentation.py says
+(labels, colours, order, titles, keyed by name); the paper's own data names them too: the
 grid (:mod:`gdir.experiments`: which cells feed which table and figure), the claims' sentences
 (:mod:`gdir.claims`) and the quirks (:mod:`gdir.quirks`, which cells each quirk touches).  Every
 other module (the cell grammar, the frame, tables, figures, robustness, the gate, the CLI)
@@ -30,6 +31,7 @@ ALLOWED = {
     "gdir/registry.py": "the registry (its index of where the paper's records are declared)",
     "gdir/envs/*.py": "the environment modules declare their families",
     "gdir/agents/*.py": "the agent modules declare their agents",
+    "gdir/presentation.py": "how the records are shown (labels, colours, order, titles), keyed by name",
     "gdir/experiments.py": "the paper's grid: which cells feed which table and figure",
     "gdir/claims/*.py": "the claims' sentences and the cells each claim reads",
     "gdir/quirks.py": "the paper's quirks and the cells each touches",
