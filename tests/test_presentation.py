@@ -65,7 +65,9 @@ def _string_constants(path: Path) -> set[str]:
         if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "EnvInfo":
             skip |= {id(n) for n in ast.walk(node)}
     return {
-        n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in skip
+        n.value
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in skip
     }
 
 
