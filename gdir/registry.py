@@ -562,13 +562,13 @@ def _add(table: dict, record, what: str):
 def register_env(family: EnvFamily) -> EnvFamily:
     """Register an environment family (its name must be new; registering it again is a no-op).
 
-    Each of its ``modules`` and ``instance_modules`` must name a module that can be imported (a
-    plugin's are checked here, without importing them: one line naming the path that is not).
+    Each of its ``modules`` must name a module that can be imported (a plugin's are checked here,
+    without importing them: one line naming the path that is not).
     """
     if not isinstance(family, EnvFamily):
         raise RegistryError(f"register_env takes an EnvFamily, not {type(family).__name__}")
     if _source() != "builtin":
-        for path in (*family.modules, *family.instance_modules):
+        for path in family.modules:
             _check_module(family.name, path)
     return _add(_ENVS, family, "env family")
 
@@ -577,12 +577,14 @@ def _check_module(owner: str, path) -> None:
     """:class:`RegistryError` unless ``path`` (``pkg/mod.py`` or ``pkg.mod``) names an importable module."""
     if not isinstance(path, str) or not path:
         raise RegistryError(f"env family {owner!r}: modules must be module paths or dotted names, got {path!r}")
+    from gdir.sources import source_file
+
     try:
-        source_file(module_path(path))
-    except RegistryError as exc:
-        raise RegistryError(f"env family {owner!r}: {exc}") from None
+        found = source_file(module_path(path))
     except (ImportError, ValueError) as exc:
         raise RegistryError(f"env family {owner!r}: module {path!r} is not importable ({_one_line(exc)})") from None
+    if found is None or not found.exists():
+        raise RegistryError(f"env family {owner!r}: module {path!r} is not importable (no such module on sys.path)")
 
 
 def register_agent_family(family: AgentFamily) -> AgentFamily:
