@@ -77,102 +77,103 @@ def test_sentence_splitting():
 
 # --- every claim on the paper's own numbers -----------------------------------------------------
 
-#: (verdict, (for, tie, against) of each part) on the published numbers, checked by hand against
-#: the tables for C01, C45, C47, C48, C52-C56, C61, C62, C06 and C91 (see the note of issue 17).
+#: (verdict, (for, tie, against, forced) of each part) on the published numbers, checked by hand
+#: against the tables for C01, C45, C47, C48, C52-C56, C61, C62, C06 and C91 (see the note of
+#: issue 17); the forced items (issue 25) by hand for C08, C09, C47 and C10.
 PUBLISHED = {
-    "C01": ("holds with exceptions", ((20, 33, 4), (2, 0, 0))),
-    "C02": ("holds with exceptions", ((121, 17, 24), (1, 0, 0))),
-    "C47": ("holds with exceptions", ((23, 3, 0),)),
-    "C44": ("holds with exceptions", ((20, 33, 4), (2, 0, 0), (1, 0, 0))),
-    "C45": ("holds with exceptions", ((23, 3, 0), (24, 0, 2))),
-    "C46": ("holds with exceptions", ((67, 0, 21),)),
-    "C48": ("holds with exceptions", ((142, 0, 10),)),
-    "C49": ("holds", ((48, 0, 0),)),
-    "C50": ("holds with exceptions", ((12, 0, 5),)),
-    "C51": ("holds", ((5, 0, 0), (5, 0, 0))),
-    "C52": ("fails", ((23, 0, 25),)),
-    "C53": ("holds", ((3, 0, 0),)),
-    "C54": ("fails", ((1, 0, 1),)),
-    "C55": ("fails", ((1, 0, 2),)),
-    "C56": ("fails", ((1, 0, 2),)),
-    "C57": ("holds", ((6, 0, 0),)),
-    "C58": ("holds", ((10, 0, 0),)),
-    "C04": ("holds", ((1, 10, 0),)),
-    "C03": ("holds", ((10, 0, 0), (1, 0, 0))),
-    "C05": ("holds", ((10, 0, 0), (1, 0, 0))),
-    "C06": ("holds", ((21, 0, 0), (7, 15, 0))),
-    "C07": ("holds", ((6, 0, 0),)),
-    "C08": ("holds with exceptions", ((3, 3, 0),)),
-    "C09": ("holds with exceptions", ((2, 1, 0),)),
-    "C59": ("holds with exceptions", ((6, 0, 2),)),
-    "C60": ("holds with exceptions", ((7, 0, 1),)),
-    "C10": ("holds with exceptions", ((14, 14, 0),)),
-    "C61": ("holds", ((14, 0, 8),)),
-    "C11": ("holds with exceptions", ((20, 2, 0),)),
-    "C62": ("holds", ((9, 1, 2),)),
-    "C12": ("holds with exceptions", ((6, 2, 0),)),
-    "C13": ("holds", ((8, 0, 0),)),
-    "C14": ("holds", ((14, 0, 0),)),
-    "C15": ("holds with exceptions", ((7, 0, 1),)),
-    "C16": ("holds", ((10, 0, 0),)),
-    "C63": ("holds with exceptions", ((5, 1, 2),)),
-    "C17": ("holds", ((6, 0, 0), (4, 0, 0))),
-    "C18": ("holds", ((8, 0, 0),)),
-    "C64": ("holds", ((10, 5, 3),)),
-    "C19": ("holds", ((2, 0, 0),)),
-    "C65": ("holds", ((5, 0, 0),)),
-    "C20": ("holds with exceptions", ((4, 0, 1),)),
-    "C21": ("holds with exceptions", ((3, 0, 1),)),
-    "C22": ("holds with exceptions", ((3, 0, 1),)),
-    "C23": ("holds with exceptions", ((3, 0, 1),)),
-    "C24": ("holds", ((5, 0, 0), (5, 0, 0), (1, 0, 4))),
-    "C25": ("fails", ((0, 1, 0),)),
-    "C66": ("holds with exceptions", ((5, 1, 0),)),
-    "C26": ("holds", ((4, 0, 0),)),
-    "C27": ("holds with exceptions", ((2, 2, 0), (4, 0, 0))),
-    "C67": ("holds", ((3, 0, 1),)),
-    "C68": ("holds", ((4, 0, 0),)),
-    "C69": ("holds", ((4, 0, 0), (2, 2, 0))),
-    "C30": ("holds", ((20, 33, 4), (1, 0, 0))),
-    "C70": ("holds with exceptions", ((10, 10, 4),)),
-    "C71": ("holds", ((22, 31, 4),)),
-    "C31": ("holds", ((32, 5, 1), (1, 0, 0))),
-    "C32": ("fails", ((19, 1, 12), (0, 0, 1))),
-    "C72": ("holds with exceptions", ((23, 3, 0),)),
-    "C73": ("holds", ((6, 0, 2),)),
-    "C43": ("holds", ((1, 0, 0),)),
-    "C74": ("holds", ((19, 0, 0),)),
-    "C33": ("holds with exceptions", ((12, 2, 1),)),
-    "C75": ("holds", ((18, 0, 0),)),
-    "C76": ("holds", ((12, 1, 0), (12, 1, 0))),
-    "C28": ("holds", ((11, 1, 1),)),
-    "C29": ("holds", ((3, 0, 0),)),
-    "C34": ("holds", ((12, 0, 0),)),
-    "C77": ("holds", ((18, 0, 0),)),
-    "C78": ("holds", ((11, 2, 0), (12, 1, 0))),
-    "C79": ("holds", ((10, 2, 1),)),
-    "C80": ("holds with exceptions", ((3, 0, 1),)),
-    "C81": ("holds with exceptions", ((3, 0, 1),)),
-    "C82": ("holds with exceptions", ((3, 0, 1),)),
-    "C83": ("holds", ((40, 0, 10),)),
-    "C84": ("holds", ((5, 0, 0), (1, 0, 4))),
-    "C85": ("holds with exceptions", ((2, 2, 0),)),
-    "C35": ("holds", ((11, 0, 0),)),
-    "C86": ("holds", ((12, 0, 0),)),
-    "C36": ("holds", ((4, 0, 0),)),
-    "C37": ("holds with exceptions", ((3, 1, 0),)),
-    "C87": ("holds", ((28, 8, 0),)),
-    "C38": ("holds", ((6, 5, 1), (3, 3, 0))),
-    "C39": ("holds", ((10, 4, 4), (10, 5, 3))),
-    "C88": ("holds", ((11, 0, 3),)),
-    "C89": ("holds", ((6, 0, 0),)),
-    "C40": ("holds", ((4, 0, 0),)),
-    "C90": ("holds with exceptions", ((2, 0, 1),)),
-    "C41": ("holds with exceptions", ((11, 0, 2),)),
-    "C42": ("holds", ((3, 0, 0),)),
-    "C91": ("holds", ((10, 0, 0),)),
-    "C92": ("holds", ((4, 0, 0),)),
-    "C93": ("holds", ((2, 0, 0),)),
+    "C01": ("holds with counterexamples", ((20, 21, 4, 12), (2, 0, 0, 0))),
+    "C02": ("holds with counterexamples", ((121, 17, 24, 0), (1, 0, 0, 0))),
+    "C47": ("holds", ((23, 0, 0, 3),)),
+    "C44": ("holds with counterexamples", ((20, 21, 4, 12), (2, 0, 0, 0), (1, 0, 0, 0))),
+    "C45": ("holds with counterexamples", ((23, 0, 0, 3), (24, 0, 2, 0))),
+    "C46": ("holds with counterexamples", ((67, 0, 21, 0),)),
+    "C48": ("fails", ((142, 0, 10, 0),)),
+    "C49": ("holds", ((48, 0, 0, 0),)),
+    "C50": ("holds with counterexamples", ((12, 0, 5, 0),)),
+    "C51": ("holds", ((5, 0, 0, 0), (5, 0, 0, 0))),
+    "C52": ("fails", ((23, 0, 25, 0),)),
+    "C53": ("holds", ((3, 0, 0, 0),)),
+    "C54": ("fails", ((1, 0, 1, 0),)),
+    "C55": ("fails", ((1, 0, 2, 0),)),
+    "C56": ("fails", ((1, 0, 2, 0),)),
+    "C57": ("holds", ((6, 0, 0, 0),)),
+    "C58": ("holds", ((10, 0, 0, 0),)),
+    "C04": ("holds", ((1, 2, 0, 8),)),
+    "C03": ("holds", ((10, 0, 0, 0), (1, 0, 0, 0))),
+    "C05": ("holds", ((10, 0, 0, 0), (1, 0, 0, 0))),
+    "C06": ("holds", ((21, 0, 0, 0), (7, 3, 0, 12))),
+    "C07": ("holds", ((6, 0, 0, 0),)),
+    "C08": ("holds", ((3, 0, 0, 3),)),
+    "C09": ("holds", ((2, 0, 0, 1),)),
+    "C59": ("holds with counterexamples", ((6, 0, 2, 0),)),
+    "C60": ("holds with counterexamples", ((7, 0, 1, 0),)),
+    "C10": ("holds", ((14, 4, 0, 10),)),
+    "C61": ("holds", ((14, 0, 8, 0),)),
+    "C11": ("holds, ties only", ((20, 2, 0, 0),)),
+    "C62": ("holds", ((9, 1, 2, 0),)),
+    "C12": ("holds, ties only", ((6, 2, 0, 0),)),
+    "C13": ("holds", ((8, 0, 0, 0),)),
+    "C14": ("holds", ((14, 0, 0, 0),)),
+    "C15": ("fails", ((7, 0, 1, 0),)),
+    "C16": ("holds", ((10, 0, 0, 0),)),
+    "C63": ("holds with counterexamples", ((5, 1, 2, 0),)),
+    "C17": ("holds", ((6, 0, 0, 0), (4, 0, 0, 0))),
+    "C18": ("holds", ((8, 0, 0, 0),)),
+    "C64": ("holds", ((10, 5, 3, 0),)),
+    "C19": ("holds", ((2, 0, 0, 0),)),
+    "C65": ("holds", ((5, 0, 0, 0),)),
+    "C20": ("holds with counterexamples", ((4, 0, 1, 0),)),
+    "C21": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C22": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C23": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C24": ("holds", ((5, 0, 0, 0), (5, 0, 0, 0), (1, 0, 4, 0))),
+    "C25": ("fails", ((0, 0, 0, 1),)),
+    "C66": ("holds", ((5, 0, 0, 1),)),
+    "C26": ("holds", ((4, 0, 0, 0),)),
+    "C27": ("holds", ((2, 0, 0, 2), (4, 0, 0, 0))),
+    "C67": ("holds", ((3, 0, 1, 0),)),
+    "C68": ("holds", ((4, 0, 0, 0),)),
+    "C69": ("holds", ((4, 0, 0, 0), (2, 0, 0, 2))),
+    "C30": ("holds", ((20, 21, 4, 12), (1, 0, 0, 0))),
+    "C70": ("holds with counterexamples", ((10, 10, 4, 0),)),
+    "C71": ("holds", ((22, 19, 4, 12),)),
+    "C31": ("holds", ((32, 5, 1, 0), (1, 0, 0, 0))),
+    "C32": ("fails", ((19, 1, 12, 0), (0, 0, 1, 0))),
+    "C72": ("holds", ((23, 0, 0, 3),)),
+    "C73": ("holds", ((6, 0, 2, 0),)),
+    "C43": ("holds", ((1, 0, 0, 0),)),
+    "C74": ("holds", ((19, 0, 0, 0),)),
+    "C33": ("fails", ((12, 2, 1, 0),)),
+    "C75": ("holds", ((18, 0, 0, 0),)),
+    "C76": ("holds", ((12, 0, 0, 1), (12, 1, 0, 0))),
+    "C28": ("holds", ((11, 1, 1, 0),)),
+    "C29": ("holds", ((3, 0, 0, 0),)),
+    "C34": ("holds", ((12, 0, 0, 0),)),
+    "C77": ("holds", ((18, 0, 0, 0),)),
+    "C78": ("holds", ((11, 0, 0, 2), (12, 1, 0, 0))),
+    "C79": ("holds", ((10, 2, 1, 0),)),
+    "C80": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C81": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C82": ("holds with counterexamples", ((3, 0, 1, 0),)),
+    "C83": ("holds", ((40, 0, 10, 0),)),
+    "C84": ("holds", ((5, 0, 0, 0), (1, 0, 4, 0))),
+    "C85": ("holds", ((2, 0, 0, 2),)),
+    "C35": ("holds", ((11, 0, 0, 0),)),
+    "C86": ("holds", ((12, 0, 0, 0),)),
+    "C36": ("holds", ((4, 0, 0, 0),)),
+    "C37": ("holds, ties only", ((3, 1, 0, 0),)),
+    "C87": ("holds", ((28, 8, 0, 0),)),
+    "C38": ("holds", ((6, 5, 1, 0), (3, 3, 0, 0))),
+    "C39": ("holds", ((10, 4, 4, 0), (10, 5, 3, 0))),
+    "C88": ("holds", ((11, 0, 3, 0),)),
+    "C89": ("holds", ((6, 0, 0, 0),)),
+    "C40": ("holds", ((4, 0, 0, 0),)),
+    "C90": ("holds with counterexamples", ((2, 0, 1, 0),)),
+    "C41": ("fails", ((11, 0, 2, 0),)),
+    "C42": ("holds", ((3, 0, 0, 0),)),
+    "C91": ("holds", ((10, 0, 0, 0),)),
+    "C92": ("holds", ((4, 0, 0, 0),)),
+    "C93": ("holds", ((2, 0, 0, 0),)),
 }
 
 
@@ -183,7 +184,7 @@ def test_every_claim_has_a_published_verdict():
 @pytest.mark.parametrize("cid", sorted(PUBLISHED))
 def test_published_verdict(cid):
     v = cl.by_id(cid).evaluate(PUB)
-    assert (v.status, tuple(p.counts for p in v.parts)) == PUBLISHED[cid], v.brief()
+    assert (v.status, tuple((*p.counts, p.count("forced")) for p in v.parts)) == PUBLISHED[cid], v.brief()
 
 
 # --- predicates on synthetic frames ---------------------------------------------------------------
@@ -231,7 +232,11 @@ CASES = [
     ("C10", lambda e, a, r: S(1, mn=30 if a.startswith("go-") else 20), HOLDS),
     ("C10", lambda e, a, r: S(1, mn=20), FAILS),
     ("C15", lambda e, a, r: S(7) if a == ECG else (S(40) if a in PPO else U), HOLDS),
-    ("C15", lambda e, a, r: S(3) if a == ECG else (S(40) if a in PPO else U), EXCEPTIONS),  # Table 37's 3
+    (
+        "C15",
+        lambda e, a, r: S(3) if a == ECG else (S(40) if a in PPO else U),
+        FAILS,
+    ),  # Table 37's 3: "the best" refuted
     ("C17", lambda e, a, r: S(50) if a in PPO else U, HOLDS),
     ("C17", lambda e, a, r: U, FAILS),
     ("C21", lambda e, a, r: S(1, n=100 - rng(a)), HOLDS),
@@ -251,7 +256,7 @@ CASES = [
     ("C35", lambda e, a, r: S(5) if a in (EC, ECG) else U, HOLDS),
     ("C35", lambda e, a, r: S(5), FAILS),
     ("C41", lambda e, a, r: S(3) if a == ECG else U, HOLDS),
-    ("C41", lambda e, a, r: S(3) if a == ECG or a in PPO else U, EXCEPTIONS),  # PPO solves it too
+    ("C41", lambda e, a, r: S(3) if a == ECG or a in PPO else U, FAILS),  # PPO solves it too: "the only" refuted
     ("C43", lambda e, a, r: U if e in CONTINUOUS else S(1), HOLDS),
     ("C43", lambda e, a, r: S(1), FAILS),
     ("C46", lambda e, a, r: S(2, n=99), HOLDS),
@@ -353,7 +358,8 @@ def test_across_counts_only_views_that_change_a_cell_read():
     frame.loc[frame["trial"] == 0, "seed_invariant"] = True
     seeds, _ = cl.audit_module.build_views(cl.views.records(frame))
     out = cl.across(cl.by_id("C35"), seeds, HOLDS)
-    assert out.counts[EXCEPTIONS] == 1 and out.views[EXCEPTIONS] == ["trial 1"] and out.varied == 1
+    # "the only agents which can solve": one other solver in trial 1 refutes the strict universal
+    assert out.counts[FAILS] == 1 and out.views[FAILS] == ["trial 1"] and out.varied == 1
     assert out.keeping() == 0 and out.fragile()
 
 
@@ -506,11 +512,51 @@ def test_new_environments_gdir_twin_items_carry_rliables_probability_of_improvem
     (item,) = part.items
     p_s = probability_of_improvement_ci(-np.array(firsts[GECG], float)[:, None], -np.array(firsts[GEC], float)[:, None])
     p_i = probability_of_improvement_ci(-np.array(inst[GECG], float)[:, None], -np.array(inst[GEC], float)[:, None])
-    expected = f"PoI {p_s[0]:.2f} [{p_s[1]:.2f}, {p_s[2]:.2f}] over 4 seeds, {p_i[0]:.2f} [{p_i[1]:.2f}, {p_i[2]:.2f}] over 3 instances"
+    expected = (
+        f"PoI {p_s[0]:.2f} [{p_s[1]:.2f}, {p_s[2]:.2f}] over 4 seeds (trials 0-3), "
+        f"{p_i[0]:.2f} [{p_i[1]:.2f}, {p_i[2]:.2f}] over 3 instances (draws 1-3)"
+    )
     assert item.detail == f"2 vs 5; {expected}"
-    assert part.note == f"rliable over all 1 pairs: {expected}"
-    assert f"  - rliable over all 1 pairs: {expected}" in cl.render(audits)
+    assert part.note == f"rliable over the 1 pairs, pooled where the runs are the same: {expected}"
+    assert expected in cl.render(audits)
     # trial 0 alone: no probability of improvement
     v = cl.View(cl.views.beyond_view(recs))
     v.scores = cl.stats.score_tables(cl.views.paper_view(recs), "first_solve_run_budget")
     assert cl.by_id("C30").evaluate_beyond(v).parts[0].items[0].detail == "2 vs 5"
+
+
+def test_new_environments_pool_only_pairs_with_the_same_seeds():
+    """Issue 26 item 4: an environment with 4 seeds (Acrobot: 3 and trial 0) beside one with 21
+    gives two pooled estimates, each naming its seeds and environments; the 21-seed environment's
+    estimate uses all its 21 seeds (it equals the PoI over its own 21 runs), not the 4 both share."""
+    from gdir.claims.common import poi_detail
+    from gdir.claims.stats import probability_of_improvement_ci
+
+    rng = np.random.default_rng(3)
+    seeds = {"unwalled-maze-37": 21, "unwalled-maze-41": 4}
+    firsts = {(e, a): rng.integers(1, 60, n).tolist() for e, n in seeds.items() for a in (GECG, GEC)}
+    firsts["unwalled-maze-41", GECG][0] = firsts["unwalled-maze-41", GEC][0] = 1  # trial 0: a forced item
+    rows = [
+        make_row(e, a, True, trial=k, first_solve_run=f, seed_invariant=False)
+        for (e, a), fs_ in firsts.items()
+        for k, f in enumerate(fs_)
+    ]
+    recs = cl.views.records(to_frame(rows))
+    v = cl.View(cl.views.beyond_view(recs))
+    v.scores = cl.stats.score_tables(recs, "first_solve_run_budget")
+    pairs = [(v.key(e, GECG), v.key(e, GEC)) for e in seeds]
+    text = poi_detail(v, pairs)
+
+    def poi(e):
+        x, y = (-np.array(firsts[e, a], float)[:, None] for a in (GECG, GEC))
+        return "{:.2f} [{:.2f}, {:.2f}]".format(*probability_of_improvement_ci(x, y))
+
+    assert text == (
+        f"PoI {poi('unwalled-maze-37')} over 21 seeds (trials 0-20) in unwalled-maze-37 (1 pair), "
+        f"{poi('unwalled-maze-41')} over 4 seeds (trials 0-3) in unwalled-maze-41 (1 pair)"
+    )
+    forced = cl.common.present_twin_items(v, ["unwalled-maze-41"], ((GECG, GEC),))[0]
+    assert (forced.outcome, forced.why) == (
+        "forced",
+        "run 1 is the floor",
+    ) and "over 4 seeds (trials 0-3)" in forced.detail

@@ -1,6 +1,8 @@
 """The claims engine: the grading rule on small synthetic frames, one test per quantifier rule
-(a tie, one exception in fifty, a majority, a minority), stable ids, lenient readings that never
-become the headline, and the views keyed by trial and instance."""
+(a tie, one exception in fifty, a majority, a minority), one per refinement of the rule (a strict
+universal refuted by one counterexample, items the environment forces set apart, ties only
+against counterexamples), stable ids, lenient readings that never become the headline, and the
+views keyed by trial and instance."""
 
 from __future__ import annotations
 
@@ -8,7 +10,22 @@ import pytest
 
 from gdir import claims as cl
 from gdir.claims.common import faster
-from gdir.claims.engine import ALL, EXCEPTIONS, FAILS, HOLDS, MOST, NA, SOME, TREND, Part, Registry, claim, grade
+from gdir.claims.engine import (
+    ALL,
+    EFFECT,
+    EXCEPTIONS,
+    FAILS,
+    HOLDS,
+    MOST,
+    NA,
+    SOME,
+    TIES,
+    TREND,
+    Part,
+    Registry,
+    claim,
+    grade,
+)
 
 X, Y = "explore-count-gdir", "explore-count"
 
@@ -48,44 +65,59 @@ def synthetic_claim(
 @pytest.mark.parametrize(
     ("outcomes", "expected"),
     [
-        pytest.param(["tie"], {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: FAILS}, id="a tie is never a win"),
+        pytest.param(
+            ["tie"], {ALL: FAILS, EFFECT: FAILS, MOST: FAILS, TREND: FAILS, SOME: FAILS}, id="a tie is never a win"
+        ),
         pytest.param(
             ["for"] * 49 + ["against"],
-            {ALL: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS},
+            {ALL: FAILS, EFFECT: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS},
             id="one exception in fifty",
         ),
         pytest.param(
-            ["for"] * 30 + ["against"] * 20, {ALL: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS}, id="a majority"
+            ["for"] * 30 + ["against"] * 20,
+            {ALL: FAILS, EFFECT: EXCEPTIONS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS},
+            id="a majority",
         ),
         pytest.param(
-            ["for"] * 20 + ["against"] * 30, {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS}, id="a minority"
+            ["for"] * 20 + ["against"] * 30,
+            {ALL: FAILS, EFFECT: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS},
+            id="a minority",
         ),
         pytest.param(
             ["for"] * 3 + ["against"] + ["tie"] * 7,
-            {ALL: EXCEPTIONS, MOST: EXCEPTIONS, TREND: HOLDS, SOME: HOLDS},
+            {ALL: FAILS, EFFECT: EXCEPTIONS, MOST: EXCEPTIONS, TREND: HOLDS, SOME: HOLDS},
             id="ties: set aside for a trend, not for most",
         ),
         pytest.param(
-            ["for"] * 5 + ["against"] * 5, {ALL: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS}, id="a balance fails"
+            ["for"] * 3 + ["tie"] * 7,
+            {ALL: TIES, EFFECT: TIES, MOST: TIES, TREND: HOLDS, SOME: HOLDS},
+            id="ties only",
         ),
-        pytest.param(["for"] * 10, {ALL: HOLDS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS}, id="every item"),
+        pytest.param(
+            ["for"] * 5 + ["against"] * 5,
+            {ALL: FAILS, EFFECT: FAILS, MOST: FAILS, TREND: FAILS, SOME: HOLDS},
+            id="a balance fails",
+        ),
+        pytest.param(
+            ["for"] * 10, {ALL: HOLDS, EFFECT: HOLDS, MOST: HOLDS, TREND: HOLDS, SOME: HOLDS}, id="every item"
+        ),
     ],
 )
-@pytest.mark.parametrize("quantifier", [ALL, MOST, TREND, SOME])
+@pytest.mark.parametrize("quantifier", [ALL, EFFECT, MOST, TREND, SOME])
 def test_quantifier_rule_on_synthetic_frames(outcomes, expected, quantifier):
     c = synthetic_claim(quantifier)
     v = c.evaluate(frame(outcomes))
     assert v.status == expected[quantifier], v.brief()
     part = v.parts[0]
     assert part.counts == (outcomes.count("for"), outcomes.count("tie"), outcomes.count("against"))
-    if v.status == EXCEPTIONS:  # the exceptions are named, against first, then ties
+    if v.status in (TIES, EXCEPTIONS):  # the exceptions are named, against first, then ties
         names = [i.label for i in part.exceptions()]
         assert len(names) == outcomes.count("against") + outcomes.count("tie")
         assert all(i.outcome == "against" for i in part.exceptions()[: outcomes.count("against")])
 
 
 def test_one_exception_in_fifty_is_named():
-    c = synthetic_claim(ALL)
+    c = synthetic_claim(EFFECT)
     v = c.evaluate(frame(["for"] * 49 + ["against"]))
     assert v.status == EXCEPTIONS
     assert [i.label for i in v.parts[0].exceptions()] == ["unwalled-maze-59: Explore-Count GDIR vs Explore-Count"]
@@ -94,7 +126,10 @@ def test_one_exception_in_fifty_is_named():
 
 def test_grade_table():
     assert grade(ALL, 0, 0, 0) == FAILS  # nothing for: an empty universal does not hold
+    assert grade(EFFECT, 0, 0, 0) == FAILS  # every item forced: nothing decides it
     assert grade(MOST, 6, 0, 5) == HOLDS and grade(MOST, 5, 1, 5) == FAILS and grade(MOST, 5, 2, 4) == EXCEPTIONS
+    assert grade(MOST, 5, 6, 0) == TIES and grade(ALL, 5, 1, 0) == TIES and grade(ALL, 5, 0, 1) == FAILS
+    assert grade(EFFECT, 5, 0, 1) == EXCEPTIONS and grade(EFFECT, 5, 1, 0) == TIES
     assert grade(TREND, 1, 9, 0) == HOLDS and grade(TREND, 1, 0, 1) == FAILS
     assert grade(SOME, 1, 0, 40) == HOLDS and grade(SOME, 0, 40, 0) == FAILS
     with pytest.raises(ValueError):
@@ -104,7 +139,10 @@ def test_grade_table():
 def test_worst_part_decides():
     parts = [Part("a", ALL, (cl.engine.check("x", True),)), Part("b", ALL, (cl.engine.check("y", False),))]
     assert cl.Verdict.of(parts).status == FAILS
-    parts[1] = Part("b", ALL, (cl.engine.check("y", True), cl.engine.check("z", True), cl.engine.check("w", False)))
+    items = (cl.engine.check("y", True), cl.engine.check("z", True), cl.engine.check("w", False))
+    parts[1] = Part("b", ALL, items)
+    assert cl.Verdict.of(parts).status == FAILS  # a strict universal with one item against
+    parts[1] = Part("b", EFFECT, items)
     assert cl.Verdict.of(parts).status == EXCEPTIONS
 
 
@@ -186,10 +224,15 @@ def test_seed_scores_of_seed_invariant_cells_are_not_a_sample():
     tables = {"seeds": (seeds, {a: 1.0, b: 2.0}), "instances": ({a: {2: 1.0, 3: 2.0}, b: {2: 2.0, 3: 2.0}}, {})}
     assert scores(tables, Comparison("inv", ((a, b),)), "seeds") is None
     x, y, runs, tasks = scores(tables, Comparison("mixed", ((a, c),)), "seeds")
-    assert runs == (3, 3) and tasks == 1 and (-x[:, 0]).tolist() == [1.0] * 3 and (-y[:, 0]).tolist() == [3, 5, 4]
+    assert (
+        runs == ([0, 1, 2], [0, 1, 2])
+        and tasks == 1
+        and (-x[:, 0]).tolist() == [1.0] * 3
+        and (-y[:, 0]).tolist() == [3, 5, 4]
+    )
     # (gdir.robustness.improvements reports such a pair as its one comparison: tests/test_beyond.py)
     x, y, runs, _ = scores(tables, Comparison("inv", ((a, b),)), "instances")
-    assert runs == (2, 2) and (-x[:, 0]).tolist() == [1.0, 2.0]
+    assert runs == ([2, 3], [2, 3]) and (-x[:, 0]).tolist() == [1.0, 2.0]
 
 
 # --- pinned by the mutation run (tests/MUTATION.md, gdir/claims/engine.py) ----------------------
@@ -198,7 +241,7 @@ def test_seed_scores_of_seed_invariant_cells_are_not_a_sample():
 def test_verdicts_rank_not_checkable_below_fails():
     from gdir.claims.audit import worse
 
-    ranked = [HOLDS, EXCEPTIONS, FAILS, NA]
+    ranked = [HOLDS, TIES, EXCEPTIONS, FAILS, NA]
     for i, a in enumerate(ranked):
         for j, b in enumerate(ranked):
             assert worse(a, b) == (i > j), (a, b)
@@ -219,7 +262,9 @@ def test_the_engines_records_are_frozen():
 
 
 def test_the_verdicts_words_as_printed_in_claims_md():
-    assert (HOLDS, EXCEPTIONS, FAILS, NA) == ("holds", "holds with exceptions", "fails", "not checkable")
+    assert (HOLDS, TIES, EXCEPTIONS, FAILS, NA) == (
+        "holds", "holds, ties only", "holds with counterexamples", "fails", "not checkable",
+    )  # fmt: skip
     assert cl.Verdict(NA, missing="walled-maze-10/x/replay").brief() == "not checkable here: walled-maze-10/x/replay"
 
 
@@ -248,7 +293,11 @@ def test_compare_ranks_nan_worst_and_two_nans_tie():
 
     nan = float("nan")
     cases = [(nan, nan), (nan, 5.0), (5.0, nan), (3.0, 5.0), (5.0, 3.0), (4.0, 4.0)]
-    got = [(compare("l", a, b, lower).outcome, compare("l", a, b, lower).detail) for lower in (True, False) for a, b in cases]
+    got = [
+        (compare("l", a, b, lower).outcome, compare("l", a, b, lower).detail)
+        for lower in (True, False)
+        for a, b in cases
+    ]
     assert got == [
         ("tie", "- vs -"), ("against", "- vs 5"), ("for", "5 vs -"), ("for", "3 vs 5"), ("against", "5 vs 3"), ("tie", "4 vs 4"),
         ("tie", "- vs -"), ("against", "- vs 5"), ("for", "5 vs -"), ("against", "3 vs 5"), ("for", "5 vs 3"), ("tie", "4 vs 4"),
@@ -262,11 +311,11 @@ def test_brief_lists_three_exceptions_then_counts_the_rest():
     def verdict(n):
         return cl.Verdict.of(e.Part("X beats Y", ALL, tuple(e.check(f"env-{i}", i < 2, f"{i} vs 1") for i in range(n))))
 
-    head = "X beats Y: 2 for, 0 tie, {} against; exceptions: env-2 (2 vs 1); env-3 (3 vs 1); env-4 (4 vs 1)"
+    head = "X beats Y: 2 for, 0 tie, {} against; exceptions: env-2: 2 vs 1, against; env-3: 3 vs 1, against; env-4: 4 vs 1, against"
     assert verdict(5).brief() == head.format(3)
     assert verdict(7).brief() == head.format(5) + " (+2 more)"
-    assert verdict(7).brief(limit=4) == head.format(5) + "; env-5 (5 vs 1) (+1 more)"
-    assert verdict(7).brief(limit=5) == head.format(5) + "; env-5 (5 vs 1); env-6 (6 vs 1)"
+    assert verdict(7).brief(limit=4) == head.format(5) + "; env-5: 5 vs 1, against (+1 more)"
+    assert verdict(7).brief(limit=5) == head.format(5) + "; env-5: 5 vs 1, against; env-6: 6 vs 1, against"
 
 
 def test_bad_outcome_or_quantifier_is_refused():
@@ -274,7 +323,7 @@ def test_bad_outcome_or_quantifier_is_refused():
 
     with pytest.raises(ValueError, match=r"^item outcome 'maybe'$"):
         e.Item("x", "maybe")
-    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, most, trend, some$"):
+    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, effect, most, trend, some$"):
         e.Part("x", "usually", ())
 
 
@@ -292,9 +341,10 @@ def test_tally_words():
     def tally(*outcomes):
         return e.Part("p", ALL, tuple(e.Item(str(i), o) for i, o in enumerate(outcomes))).tally()
 
-    assert tally("for", "for", "tie") == "2 for, 1 tie, 0 against (all: every item for)"
-    assert tally("for", "against") == "1 for, 0 ties, 1 against (all: every item for)"
-    assert tally("tie", "tie") == "0 for, 2 ties, 0 against (all: every item for)"
+    rule = "(all: every item for, and one item against refutes it)"
+    assert tally("for", "for", "tie") == f"2 for, 1 tie, 0 against {rule}"
+    assert tally("for", "against") == f"1 for, 0 ties, 1 against {rule}"
+    assert tally("tie", "tie") == f"0 for, 2 ties, 0 against {rule}"
 
 
 def test_an_id_declared_twice_names_both_predicates():
@@ -350,5 +400,111 @@ def test_items_verdicts_and_grades_in_words():
     assert e.Item("a", e.FOR, "3 vs 4").text() == "a (3 vs 4)" and e.Item("a", e.FOR).text() == "a"
     with pytest.raises(ValueError, match=r"^a verdict needs at least one part$"):
         cl.Verdict.of([])
-    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, most, trend, some$"):
+    with pytest.raises(ValueError, match=r"^quantifier 'usually'; valid: all, effect, most, trend, some$"):
         grade("usually", 1, 0, 0)
+
+
+# --- the refined rule: strict universals, forced items, ties only (issue 25) -----------------------
+
+
+def test_a_strict_universal_fails_on_one_real_counterexample_and_an_effect_does_not():
+    outcomes = ["for"] * 11 + ["against"] * 2  # C41: "the only algorithm which solves", 11 for, 2 against
+    assert synthetic_claim(ALL).evaluate(frame(outcomes)).status == FAILS
+    assert synthetic_claim(EFFECT).evaluate(frame(outcomes)).status == EXCEPTIONS
+
+
+def _steps_frame(env: str, x: float, y: float):
+    rows = [
+        cl.make_row(env, X, True, first_solve_run=5, steps_min=x),
+        cl.make_row(env, Y, True, first_solve_run=5, steps_min=y),
+    ]
+    return cl.to_frame(rows)
+
+
+@pytest.mark.parametrize(
+    "env, steps, why",
+    [
+        ("unwalled-maze-10", 18, "the breadth-first optimum"),  # C09: TD-Learning's 18 steps, shared
+        ("nim-11", 3, "the perfect-play opponent forces it"),  # C08: every solver of Nim 11 takes 3 moves
+    ],
+)
+def test_a_tie_at_the_optimum_is_forced_not_an_exception(env, steps, why):
+    from gdir.claims.common import lower, strict_best
+    from gdir.claims.engine import FORCED
+
+    v = cl.View(_steps_frame(env, steps, steps))
+    item = lower(v, env, X, Y, "steps_min")
+    assert (item.outcome, item.why) == (FORCED, why)
+    part = Part("X has the lowest minimum steps", ALL, (strict_best(v, env, X, [Y], "steps_min"),))
+    assert part.status == FAILS and part.exceptions() == [] and len(part.forced()) == 1  # nothing decides it
+    part = Part("X lowest", ALL, (strict_best(v, env, X, [Y], "steps_min"), cl.engine.check("elsewhere", True)))
+    assert part.status == HOLDS  # a shared best at the forced value is not a failure of "the best"
+    assert part.tally().startswith("1 for, 0 ties, 0 against, 1 forced")
+    # one step above the optimum is a tie the agents could have broken: ties only
+    v = cl.View(_steps_frame(env, steps + 1, steps + 1))
+    tied = Part("X lowest", ALL, (strict_best(v, env, X, [Y], "steps_min"), cl.engine.check("y", True)))
+    assert tied.status == TIES and [i.outcome for i in tied.exceptions()] == ["tie"]
+    assert tied.exceptions()[0].said().endswith(f": tie at {steps + 1}")
+
+
+def test_a_tie_in_run_1_and_at_every_run_solved_is_forced():
+    from gdir.claims.common import faster, replay_rate_items
+    from gdir.claims.engine import FORCED
+
+    e = "unwalled-maze-10"
+    rows = [cl.make_row(e, X, True, first_solve_run=1), cl.make_row(e, Y, True, first_solve_run=1)]
+    item = faster(cl.View(cl.to_frame(rows)), e, X, Y)
+    assert (item.outcome, item.why) == (FORCED, "run 1 is the floor")
+    assert item.said() == f"{e}: Explore-Count GDIR vs Explore-Count: tie at 1, run 1 is the floor"
+    rows = [cl.make_row(e, "go-explore", r, first_solve_run=1, solve_count=100) for r in (True, False)]
+    (item,) = replay_rate_items(cl.View(cl.to_frame(rows)), [e], agents=["go-explore"])
+    assert (item.outcome, item.why) == (FORCED, "every run solved is the ceiling")
+    rows = [cl.make_row(e, "go-explore", r, first_solve_run=1, solve_count=99) for r in (True, False)]
+    assert replay_rate_items(cl.View(cl.to_frame(rows)), [e], agents=["go-explore"])[0].outcome == "tie"
+
+
+def test_forced_items_leave_the_grade_to_the_informative_ones():
+    from gdir.claims.engine import FORCED, Item
+
+    forced = [Item(f"f{i}", FORCED, "1 vs 1", "run 1 is the floor") for i in range(30)]
+    part = Part("p", EFFECT, (*forced, Item("a", "for"), Item("b", "for"), Item("c", "against")))
+    assert part.counts == (2, 0, 1) and part.status == EXCEPTIONS
+    assert [i.label for i in part.exceptions()] == ["c"]
+    assert Part("p", EFFECT, tuple(forced)).status == FAILS  # nothing decides it
+    with pytest.raises(ValueError, match="names what forces it"):
+        Item("x", FORCED, "1 vs 1")
+    with pytest.raises(ValueError, match="names what forces it"):
+        Item("x", "tie", "1 vs 1", "run 1 is the floor")
+
+
+def test_ties_only_and_counterexamples_are_two_grades():
+    from gdir.claims.engine import Item
+
+    ties = Part("p", EFFECT, (Item("a", "for"), Item("b", "for"), Item("c", "tie")))
+    counter = Part("p", EFFECT, (Item("a", "for"), Item("b", "for"), Item("c", "against")))
+    assert (ties.status, counter.status) == (TIES, EXCEPTIONS)
+    assert cl.Verdict.of([ties, counter]).status == EXCEPTIONS  # the worse of the two
+
+
+def test_turned_matches_an_item_within_its_own_part():
+    """Two parts of one claim over the same pairs (C76: solve rate and maximum steps): an item
+    that turns in one part is paired with the same part's item, never with its namesake in the
+    other part (the old matching by label printed '5 vs 38 -> 102 vs 102')."""
+    from gdir.claims.audit import turned
+    from gdir.claims.engine import Item
+
+    def verdict(rate, steps):
+        return cl.Verdict.of(
+            [
+                Part("lower solve rate", EFFECT, (Item("w10: GE", *rate),)),
+                Part("higher max steps", EFFECT, (Item("w10: GE", *steps),)),
+            ]
+        )
+
+    paper = verdict(("for", "5 vs 38"), ("for", "120 vs 90"))
+    clean = verdict(("against", "40 vs 38"), ("for", "102 vs 101"))
+    assert turned(paper, clean) == [("w10: GE", "5 vs 38", "40 vs 38")]
+    clean = verdict(("for", "4 vs 38"), ("tie", "102 vs 102"))
+    assert turned(paper, clean) == [("w10: GE", "120 vs 90", "102 vs 102")]
+    clean = verdict(("forced", "100 vs 100", "every run solved is the ceiling"), ("for", "102 vs 101"))
+    assert turned(paper, clean) == []  # forced in the other view: uninformative, not against

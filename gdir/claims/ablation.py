@@ -20,7 +20,7 @@ from gdir.claims.common import (
     repeats_solution,
     replay_rate_items,
 )
-from gdir.claims.engine import ALL, SOME, TREND, Comparison, Part, check, claim, compare, fs
+from gdir.claims.engine import ALL, EFFECT, FIRST_FLOOR, SOME, TREND, Comparison, Part, check, claim, compare, fs
 from gdir.claims.views import View
 
 SECTION = "5.3 Ablation study"
@@ -94,10 +94,18 @@ def random_range_memory(v: View):
 def random_range_lower_min_steps(v: View):
     man_min, man_fs = v.stat(W100, ECG, "steps_min"), v.first(W100, ECG)
     a = [
-        compare(f"[-{r},0] vs Manhattan: min steps", v.stat(W100, random_agent(r), "steps_min"), man_min)
+        compare(
+            f"[-{r},0] vs Manhattan: min steps",
+            v.stat(W100, random_agent(r), "steps_min"),
+            man_min,
+            forced=v.forced_steps(W100),
+        )
         for r in RANGES
     ]
-    b = [compare(f"[-{r},0] vs Manhattan: first solve run", man_fs, v.first(*random_key(r)), fmt=fs) for r in RANGES]
+    b = [
+        compare(f"[-{r},0] vs Manhattan: first solve run", man_fs, v.first(*random_key(r)), fmt=fs, forced=FIRST_FLOOR)
+        for r in RANGES
+    ]
     c = []
     for r in RANGES:
         s, n = v.sets_solved(W100, random_agent(r))
@@ -160,7 +168,7 @@ def gdir_calibrated_faster(v: View):
 def gdir_important_for_adaptability(v: View):
     items = [faster(v, W100, ECG, EC, label="Manhattan vs none (the 0 column)")]
     items += [faster(v, W100, ECG, random_agent(r), label=f"Manhattan vs [-{r},0]") for r in RANGES]
-    return Part("slower without the calibrated GDIR", ALL, tuple(items))
+    return Part("slower without the calibrated GDIR", EFFECT, tuple(items))
 
 
 @claim(
@@ -190,7 +198,7 @@ def replay_no_effect_first_solve(v: View):
     ),
 )
 def no_replay_lower_rate_higher_max(v: View):
-    return no_replay_rate_max(v, (W100,), ALL)
+    return no_replay_rate_max(v, (W100,), EFFECT)
 
 
 @claim(

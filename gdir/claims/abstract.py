@@ -22,7 +22,7 @@ from gdir.claims.common import (
     twin_pairs,
 )
 from gdir.claims.common import MAZES as _MAZES
-from gdir.claims.engine import ALL, Comparison, Part, claim, compare, fs
+from gdir.claims.engine import ALL, EFFECT, FIRST_FLOOR, Comparison, Part, claim, compare, fs
 from gdir.claims.views import View
 
 SECTION = "Abstract"
@@ -30,7 +30,7 @@ SECTION = "Abstract"
 
 @claim(
     "C01",
-    beyond=beyond_gdir_faster("all"),
+    beyond=beyond_gdir_faster(EFFECT),
     section=SECTION,
     tables=(1, 3),
     quote=(
@@ -62,7 +62,9 @@ def _benchmark_items(v: View, best: bool):
         for b in baselines:
             if best:
                 mine = finite_min(v.first(e, a) for a in GDIR_AGENTS)
-                items.append(compare(f"{e}: best GDIR variant vs {lab(b)}", mine, v.first(e, b), fmt=fs))
+                items.append(
+                    compare(f"{e}: best GDIR variant vs {lab(b)}", mine, v.first(e, b), fmt=fs, forced=FIRST_FLOOR)
+                )
             else:
                 items += [faster(v, e, a, b) for a in GDIR_AGENTS]
     return items
@@ -114,7 +116,7 @@ def _benchmark_lenient(v: View):
 def abstract_faster_than_baselines(v: View):
     items = _benchmark_items(v, best=False)
     return [
-        Part("each GDIR variant first solves in fewer runs than each baseline", ALL, tuple(items)),
+        Part("each GDIR variant first solves in fewer runs than each baseline", EFFECT, tuple(items)),
         significance(items),
     ]
 
@@ -143,4 +145,4 @@ def abstract_faster_than_baselines(v: View):
     ),
 )
 def abstract_replay_consolidates(v: View):
-    return Part("higher solve rate with replay", ALL, tuple(replay_rate_items(v, _MAZES)))
+    return Part("higher solve rate with replay", EFFECT, tuple(replay_rate_items(v, _MAZES)))

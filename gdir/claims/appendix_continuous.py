@@ -23,7 +23,19 @@ from gdir.claims.common import (
     unsolved_item,
     with_r_faster,
 )
-from gdir.claims.engine import ALL, SOME, TREND, Comparison, Part, claim, compare, fs
+from gdir.claims.engine import (
+    ALL,
+    EFFECT,
+    FIRST_FLOOR,
+    SOLVE_CEILING,
+    SOME,
+    TREND,
+    Comparison,
+    Part,
+    claim,
+    compare,
+    fs,
+)
 from gdir.claims.views import View
 
 I_ = "Appendix I"
@@ -48,7 +60,7 @@ def cartpole_fewer_solvers(v: View):
     for r in ("", "r"):
         for a, b in _STEPS:
             items.append(compare(f"{a}{r} -> {b}{r}: agents that solve", _solvers(v, b + r), _solvers(v, a + r)))
-    return Part("fewer solvers at the longer goal", ALL, tuple(items))
+    return Part("fewer solvers at the longer goal", EFFECT, tuple(items))
 
 
 @claim(
@@ -71,7 +83,7 @@ def cartpole_first_solve_rises(v: View):
 
 
 def _rise(v: View, agent: str, a: str, b: str):
-    return compare(f"{lab(agent)}: {a} -> {b}", v.first(a, agent), v.first(b, agent), fmt=fs)
+    return compare(f"{lab(agent)}: {a} -> {b}", v.first(a, agent), v.first(b, agent), fmt=fs, forced=FIRST_FLOOR)
 
 
 @claim(
@@ -120,6 +132,7 @@ def cartpole_repeated_states_help(v: View):
             v.solve_count(e + "r", a),
             v.solve_count(e, a),
             lower_is_better=False,
+            forced=SOLVE_CEILING,
         )
         for e in CARTPOLE_PLAIN
         for a in GO_EXPLORE
@@ -165,7 +178,7 @@ def cartpole_repeated_memory(v: View):
     notes="'performs well' is read as 'solves', as the paper uses it; the sets solved are given.",
 )
 def ppo_cartpole_well(v: View):
-    return ppo_solves(v, CARTPOLE_PLAIN)
+    return ppo_solves(v, CARTPOLE_PLAIN, quantifier=EFFECT)
 
 
 @claim(
@@ -258,7 +271,7 @@ def mcr_ge_gdir_best(v: View):
     notes="'performs well' is read as 'solves'; the sets solved are given.",
 )
 def ppo_mountaincar_well(v: View):
-    return ppo_solves(v, ("mountaincar", "mountaincar-repeat"))
+    return ppo_solves(v, ("mountaincar", "mountaincar-repeat"), quantifier=EFFECT)
 
 
 @claim(

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, Claim, Verdict
+from gdir.claims.engine import EXCEPTIONS, HOLDS, NA, ORDER, TIES, Claim, Verdict
 from gdir.claims.engine import claims as registered
 from gdir.claims.stats import REPS, probability_of_improvement_ci, score_tables, scores
 from gdir.claims.views import (
@@ -41,7 +41,8 @@ class Across:
     reference: str = HOLDS
     """The verdict on our paper-fidelity results (trial 0, instance 1)."""
     flips: dict = field(default_factory=dict)
-    """``{item label: views}``: items for on our paper-fidelity results and not in that many views."""
+    """``{item label: views}``: items for on our paper-fidelity results and a tie or against (not
+    forced) in that many views."""
 
     def top_flips(self, n: int = 3) -> list[tuple[str, int]]:
         return sorted(self.flips.items(), key=lambda kv: (-kv[1], kv[0]))[:n]
@@ -60,7 +61,7 @@ class Across:
     def fragile(self) -> bool:
         """It keeps its grade in at most half of the views that change a cell it reads (a claim
         that fails or cannot be checked on our paper-fidelity results is not counted)."""
-        return self.reference in (HOLDS, EXCEPTIONS) and self.varied > 0 and 2 * self.keeping() <= self.varied
+        return self.reference in (HOLDS, TIES, EXCEPTIONS) and self.varied > 0 and 2 * self.keeping() <= self.varied
 
 
 @dataclass
@@ -86,8 +87,8 @@ def across(claim_: Claim, views: list[View], reference: Verdict | str = HOLDS) -
     """The claim's verdict in each view in which a cell it reads differs from the paper view;
     ``reference``: its verdict on the paper view."""
     ref = reference if isinstance(reference, Verdict) else Verdict(reference)
-    for_in_paper = {i.key for p in ref.parts for i in p.items if i.outcome == "for"}
-    counts = {HOLDS: 0, EXCEPTIONS: 0, FAILS: 0, NA: 0}
+    for_in_paper = {(p.what, i.key) for p in ref.parts for i in p.items if i.outcome == "for"}
+    counts = dict.fromkeys(ORDER, 0)
     labels: dict[str, list[str]] = {k: [] for k in counts}
     flips: dict[str, int] = {}
     first_failure, held = None, False
@@ -101,10 +102,14 @@ def across(claim_: Claim, views: list[View], reference: Verdict | str = HOLDS) -
         labels[verdict.status].append(v.label)
         if worse(verdict.status, ref.status) and verdict.status != NA and first_failure is None:
             first_failure = verdict
-        for p in verdict.parts:
-            for i in p.items:
-                if i.key in for_in_paper and i.outcome != "for":
-                    flips[i.key] = flips.get(i.key, 0) + 1
+        turned_here = {
+            i.key
+            for p in verdict.parts
+            for i in p.items
+            if (p.what, i.key) in for_in_paper and i.outcome in ("tie", "against")
+        }
+        for key in turned_here:
+            flips[key] = flips.get(key, 0) + 1
     return Across(counts, labels, first_failure, held, ref.status, flips)
 
 
@@ -149,7 +154,7 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
                     else:
                         x, y, runs, ntasks = sc
                         p, lo, hi = probability_of_improvement_ci(x, y, reps=reps)
-                        cache[key] = (p, lo, hi, runs, ntasks)
+                        cache[key] = (p, lo, hi, (len(runs[0]), len(runs[1])), ntasks)
                 stats.append((comp.label, axis, cache[key]))
         verdicts = {}
         lenient = {}
@@ -175,15 +180,19 @@ def audit(paper_frame=None, clean_frame=None, pub=None, reps: int = REPS, claims
 
 
 def turned(a: Verdict, b: Verdict) -> list[tuple[str, str, str]]:
-    """Items for in ``a`` and not in ``b``: ``(key, a's numbers, b's numbers)``."""
+    """Items for in ``a`` and a tie or against in ``b`` (forced in ``b``: uninformative, not turned):
+    ``(key, a's numbers, b's numbers)``.  An item is
+    matched within its own part (by the part's statement and the item's key): two parts of one
+    claim may quantify over items with the same label (a solve count and a maximum step of the
+    same pair), which must never be compared with each other."""
     if NA in (a.status, b.status):
         return []
-    mine = {i.key: i for p in b.parts for i in p.items}
+    mine = {(p.what, i.key): i for p in b.parts for i in p.items}
     return [
-        (i.key, i.detail, mine[i.key].detail)
+        (i.key, i.detail, mine[p.what, i.key].detail)
         for p in a.parts
         for i in p.items
-        if i.outcome == "for" and i.key in mine and mine[i.key].outcome != "for"
+        if i.outcome == "for" and (p.what, i.key) in mine and mine[p.what, i.key].outcome in ("tie", "against")
     ]
 
 

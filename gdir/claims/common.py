@@ -6,10 +6,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import replace
 
 from gdir.claims.engine import (
     AGAINST,
+    EFFECT,
+    FIRST_FLOOR,
     FOR,
+    SOLVE_CEILING,
     TIE,
     Comparison,
     Item,
@@ -93,13 +97,19 @@ def random_agent(r: int) -> str:
 def faster(v: View, env: str, a: str, b: str, ra=None, rb=None, label: str | None = None) -> Item:
     """``a`` first solves ``env`` in fewer runs than ``b`` (unsolved = the run budget, 100)."""
     x, y = v.first(env, a, ra), v.first(env, b, rb)
-    return compare(label or f"{env}: {lab(a)} vs {lab(b)}", x, y, fmt=fs)
+    return compare(label or f"{env}: {lab(a)} vs {lab(b)}", x, y, fmt=fs, forced=FIRST_FLOOR)
 
 
 def with_r_faster(v: View, env: str, agent: str) -> Item:
     """``agent`` first solves Cart Pole ``env`` with repeated states encoded (``env`` + ``r``)
     in fewer runs than without."""
-    return compare(f"{env}: {lab(agent)} with R vs without", v.first(env + "r", agent), v.first(env, agent), fmt=fs)
+    return compare(
+        f"{env}: {lab(agent)} with R vs without",
+        v.first(env + "r", agent),
+        v.first(env, agent),
+        fmt=fs,
+        forced=FIRST_FLOOR,
+    )
 
 
 def _who(names: list[str], limit: int = 3) -> str:
@@ -109,7 +119,8 @@ def _who(names: list[str], limit: int = 3) -> str:
 def lower(v: View, env: str, a: str, b: str, col: str, ra=None, rb=None, label: str | None = None) -> Item:
     """``a``'s ``col`` (steps_min, first_solve_memory, ...) lower than ``b``'s (unsolved = worst)."""
     x, y = v.stat(env, a, col, ra), v.stat(env, b, col, rb)
-    return compare(label or f"{env}: {lab(a)} vs {lab(b)}", x, y)
+    forced = v.forced_steps(env) if col == "steps_min" else None
+    return compare(label or f"{env}: {lab(a)} vs {lab(b)}", x, y, forced=forced)
 
 
 def twin_items(v: View, envs: Iterable[str], twins=TWINS, replay=True) -> list[Item]:
@@ -128,29 +139,48 @@ def present_twin_items(v: View, envs: Iterable[str], twins=TWINS) -> list[Item]:
                 continue
             item = faster(v, e, g, n, label=f"{e}: {lab(g)} vs {lab(n)}")
             poi = poi_detail(v, [(v.key(e, g), v.key(e, n))])
-            items.append(Item(item.label, item.outcome, f"{item.detail}; {poi}") if poi else item)
+            items.append(replace(item, detail=f"{item.detail}; {poi}") if poi else item)
     return items
 
 
 def poi_detail(v: View, tasks) -> str:
     """rliable's probability that X first solves sooner than Y (pairs of cell keys ``tasks``,
     averaged over them) with its 95 % interval, over seeds and over instances, from the view's
-    score tables: ``PoI 0.71 [0.55, 0.86] over 21 seeds, 0.60 [0.45, 0.75] over 20 instances``;
-    ``""`` without score tables or runs."""
+    score tables: ``PoI 0.71 [0.55, 0.86] over 21 seeds (trials 0-20), ...``; ``""`` without
+    score tables or runs.  Pairs are pooled only with pairs of the same runs (the environments
+    have different numbers of seeds: Acrobot 3 and trial 0, the others 20): one estimate per
+    group, naming its runs and, for several pairs, its environments, so that no environment's
+    runs are dropped to fit another's."""
     from gdir.claims.stats import probability_of_improvement_ci, scores
 
     if v.scores is None or not tasks:
         return ""
-    comp = Comparison("GDIR twin", tuple(tasks))
     out = []
     for axis in ("seeds", "instances"):
-        sc = scores(v.scores, comp, axis)
-        if sc is None:
-            continue
-        x, y, runs, _ = sc
-        p, lo, hi = probability_of_improvement_ci(x, y)
-        out.append(f"{p:.2f} [{lo:.2f}, {hi:.2f}] over {min(runs)} {axis}")
+        groups: dict[tuple, list] = {}
+        for t in tasks:
+            sc = scores(v.scores, Comparison("GDIR twin", (t,)), axis)
+            if sc is not None:
+                groups.setdefault((tuple(sc[2][0]), tuple(sc[2][1])), []).append(t)
+        for (rx, ry), group in sorted(groups.items(), key=lambda kv: (-len(kv[0][0]), -len(kv[0][1]), kv[0])):
+            x, y, _, _ = scores(v.scores, Comparison("GDIR twin", tuple(group)), axis)
+            p, lo, hi = probability_of_improvement_ci(x, y)
+            where = ""
+            if len(tasks) > 1:
+                envs = sorted({t[0][0] for t in group})
+                where = f" in {', '.join(envs)} ({len(group)} pair{'s' * (len(group) > 1)})"
+            out.append(f"{p:.2f} [{lo:.2f}, {hi:.2f}] over {_runs(axis, rx, ry)}{where}")
     return "PoI " + ", ".join(out) if out else ""
+
+
+def _runs(axis: str, rx: tuple, ry: tuple) -> str:
+    """``21 seeds (trials 0-20)``; two sides with different runs: both named."""
+    from gdir.claims.engine import _ranges
+
+    word = "trials" if axis == "seeds" else "draws"
+    if rx == ry:
+        return f"{len(rx)} {axis} ({word} {_ranges(list(rx))})"
+    return f"{len(rx)} vs {len(ry)} {axis} ({word} {_ranges(list(rx))} vs {_ranges(list(ry))})"
 
 
 def sign_test(items: list[Item]) -> tuple[float, Item]:
@@ -185,7 +215,9 @@ def group_best_items(v: View, env: str, group: Iterable[str], outside: Iterable[
     who = [lab(a) for a in outside if v.first(env, a) == best_out]
     for a in group:
         x = v.first(env, a)
-        out.append(compare(f"{env}: {lab(a)} vs the best other agent ({_who(who)})", x, best_out, fmt=fs))
+        out.append(
+            compare(f"{env}: {lab(a)} vs the best other agent ({_who(who)})", x, best_out, fmt=fs, forced=FIRST_FLOOR)
+        )
     return out
 
 
@@ -266,7 +298,7 @@ def finite_min(values: Iterable[float]) -> float:
 
 def gdir_faster(v: View, envs=DISCRETE + CONTINUOUS) -> Part:
     """Each GDIR twin first solves before the same agent without GDIR (Tables 1 and 3)."""
-    return Part("the GDIR twin first solves in fewer runs", "all", tuple(twin_items(v, envs)))
+    return Part("the GDIR twin first solves in fewer runs", EFFECT, tuple(twin_items(v, envs)))
 
 
 def multiple_environments(v: View) -> Part:
@@ -279,7 +311,7 @@ def multiple_environments(v: View) -> Part:
     return Part("across multiple environments of both kinds", "all", tuple(items))
 
 
-def replay_rate_items(v: View, envs) -> list[Item]:
+def replay_rate_items(v: View, envs, agents: Iterable[str] = GO_EXPLORE) -> list[Item]:
     """With replay a higher solve rate than without, where the agent solves either way."""
     return [
         compare(
@@ -287,8 +319,9 @@ def replay_rate_items(v: View, envs) -> list[Item]:
             v.solve_count(e, a, True),
             v.solve_count(e, a, False),
             lower_is_better=False,
+            forced=SOLVE_CEILING,
         )
-        for e, a in replay_pairs(v, envs)
+        for e, a in replay_pairs(v, envs, agents)
     ]
 
 
@@ -318,6 +351,7 @@ def no_replay_rate_max(v: View, envs, quantifier: str) -> list[Part]:
             v.solve_count(e, a, False),
             v.solve_count(e, a, True),
             fmt=_fmt,
+            forced=SOLVE_CEILING,
         )
         for e, a in replay_pairs(v, envs)
     ]
@@ -354,19 +388,19 @@ def random_range_sequence(v: View, what: str) -> Part:
     else:
         vals, d = {r: v.stat(*random_key(r)[:2], "first_solve_memory") for r in RANGES}, 1
     word = "decreases" if d < 0 else "increases"
-    return Part(f"{what} {word} with the range", "all", tuple(sequence_items(vals, d, lambda r: f"[-{r},0]")))
+    return Part(f"{what} {word} with the range", EFFECT, tuple(sequence_items(vals, d, lambda r: f"[-{r},0]")))
 
 
 def ppo_discretized(v: View, envs) -> Part:
     """PPO on the discretized state first solves in fewer runs (10-set mean) than on the continuous state."""
     items = [faster(v, e, "ppo-discrete", "ppo-continuous") for e in envs]
-    return Part("discretized PPO faster than continuous PPO", "all", tuple(items))
+    return Part("discretized PPO faster than continuous PPO", EFFECT, tuple(items))
 
 
-def ppo_solves(v: View, envs, agents=PPO) -> Part:
+def ppo_solves(v: View, envs, agents=PPO, quantifier: str = "all") -> Part:
     """Each PPO agent solves each environment in at least one of its 10 sets (its mean is a
     number, not the paper's '-')."""
-    return Part("PPO solves", "all", tuple(solved_item(v, e, p) for e in envs for p in agents))
+    return Part("PPO solves", quantifier, tuple(solved_item(v, e, p) for e in envs for p in agents))
 
 
 def strict_best(v: View, env: str, agent: str, others, stat: str | None = None, label: str | None = None) -> Item:
@@ -376,14 +410,14 @@ def strict_best(v: View, env: str, agent: str, others, stat: str | None = None, 
     if stat is None:
         vals = {o: v.first(env, o) for o in others}
         mine = v.first(env, agent)
-        fmt = fs
+        fmt, forced = fs, FIRST_FLOOR
     else:
         vals = {o: v.stat(env, o, stat) for o in others}
         mine = v.stat(env, agent, stat)
-        fmt = _fmt
+        fmt, forced = _fmt, v.forced_steps(env) if stat == "steps_min" else None
     best = finite_min(vals.values())
     who = [lab(o) for o, x in vals.items() if x == best] if not math.isnan(best) else []
-    return compare(label or f"{env}: {lab(agent)} vs the best other ({_who(who)})", mine, best, fmt=fmt)
+    return compare(label or f"{env}: {lab(agent)} vs the best other ({_who(who)})", mine, best, fmt=fmt, forced=forced)
 
 
 def tie_as_for(item: Item) -> Item:
@@ -402,7 +436,7 @@ def beyond_gdir_faster(quantifier: str, kind: str | None = None):
         items = tuple(present_twin_items(v, envs))
         pairs = [(v.key(e, g), v.key(e, n)) for e in envs for g, n in TWINS if v.has(e, g) and v.has(e, n)]
         poi = poi_detail(v, pairs)
-        note = f"rliable over all {len(pairs)} pairs: {poi}" if poi else ""
+        note = f"rliable over the {len(pairs)} pairs, pooled where the runs are the same: {poi}" if poi else ""
         return Part("the GDIR twin first solves in fewer runs", quantifier, items, note)
 
     return predicate
@@ -411,7 +445,11 @@ def beyond_gdir_faster(quantifier: str, kind: str | None = None):
 def beyond_solve_chance(v: View) -> Part:
     items = [
         compare(
-            f"{e}: {lab(g)} vs {lab(n)}: runs solved", v.solve_count(e, g), v.solve_count(e, n), lower_is_better=False
+            f"{e}: {lab(g)} vs {lab(n)}: runs solved",
+            v.solve_count(e, g),
+            v.solve_count(e, n),
+            lower_is_better=False,
+            forced=SOLVE_CEILING,
         )
         for e in v.envs()
         for g, n in TWINS
@@ -424,7 +462,7 @@ def beyond_repeats(v: View) -> Part:
     items = [
         repeats_solution(v, e, a) for e in v.envs() for a in GO_EXPLORE if v.has(e, a, True) and v.solved(e, a, True)
     ]
-    return Part("with replay, every run after the first solve solves", "all", tuple(items))
+    return Part("with replay, every run after the first solve solves", EFFECT, tuple(items))
 
 
 def beyond_replay_rate(v: View) -> Part:
@@ -435,11 +473,12 @@ def beyond_replay_rate(v: View) -> Part:
             v.solve_count(e, a, True),
             v.solve_count(e, a, False),
             lower_is_better=False,
+            forced=SOLVE_CEILING,
         )
         for e, a in pairs
         if v.solved(e, a, True) or v.solved(e, a, False)
     ]
-    return Part("higher solve rate with replay", "all", tuple(items))
+    return Part("higher solve rate with replay", EFFECT, tuple(items))
 
 
 def beyond_count_discrete(v: View) -> Part:
@@ -479,6 +518,8 @@ def beyond_count_vs_td_q(v: View) -> Part:
         if not tdq:
             continue
         items += [
-            compare(f"{e}: {lab(a)} vs TD/Q (Train)", v.first(e, a), min(tdq), fmt=fs) for a in (GEC, EC) if v.has(e, a)
+            compare(f"{e}: {lab(a)} vs TD/Q (Train)", v.first(e, a), min(tdq), fmt=fs, forced=FIRST_FLOOR)
+            for a in (GEC, EC)
+            if v.has(e, a)
         ]
     return Part("faster than TD/Q", "most", tuple(items))

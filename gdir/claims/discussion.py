@@ -31,7 +31,20 @@ from gdir.claims.common import (
     twin_items,
     twin_pairs,
 )
-from gdir.claims.engine import ALL, MOST, SOME, TREND, Comparison, Part, check, claim, compare
+from gdir.claims.engine import (
+    ALL,
+    EFFECT,
+    FIRST_FLOOR,
+    MOST,
+    SOLVE_CEILING,
+    SOME,
+    TREND,
+    Comparison,
+    Part,
+    check,
+    claim,
+    compare,
+)
 from gdir.claims.views import View
 
 SECTION = "6 Discussion"
@@ -61,7 +74,7 @@ def gdir_significantly_faster(v: View):
 
 @claim(
     "C70",
-    beyond=beyond_gdir_faster("all", "continuous"),
+    beyond=beyond_gdir_faster(EFFECT, "continuous"),
     section=SECTION,
     paragraph=GDIR_PARA,
     tables=(3,),
@@ -71,7 +84,7 @@ def gdir_significantly_faster(v: View):
     compare=comparison("GDIR vs no GDIR, continuous", twin_pairs(CONTINUOUS)),
 )
 def gdir_fast_adaptation_continuous(v: View):
-    return Part("the GDIR twin first solves in fewer runs", ALL, tuple(twin_items(v, CONTINUOUS)))
+    return Part("the GDIR twin first solves in fewer runs", EFFECT, tuple(twin_items(v, CONTINUOUS)))
 
 
 @claim(
@@ -93,7 +106,11 @@ def gdir_fast_adaptation_continuous(v: View):
 def gdir_increases_solve_chance(v: View):
     items = [
         compare(
-            f"{e}: {lab(g)} vs {lab(n)}: runs solved", v.solve_count(e, g), v.solve_count(e, n), lower_is_better=False
+            f"{e}: {lab(g)} vs {lab(n)}: runs solved",
+            v.solve_count(e, g),
+            v.solve_count(e, n),
+            lower_is_better=False,
+            forced=SOLVE_CEILING,
         )
         for e in DISCRETE + CONTINUOUS
         for g, n in TWINS
@@ -108,7 +125,11 @@ def _count_vs_td_q(v: View):
             best = finite_min(v.first(e, t) for t in TD_Q_TRAIN)
             items.append(
                 compare(
-                    f"{e}: {lab(a)} vs TD/Q (Train)", v.first(e, a), best, fmt=lambda x: "-" if x >= 100 else f"{x:g}"
+                    f"{e}: {lab(a)} vs TD/Q (Train)",
+                    v.first(e, a),
+                    best,
+                    fmt=lambda x: "-" if x >= 100 else f"{x:g}",
+                    forced=FIRST_FLOOR,
                 )
             )
     return items
@@ -153,6 +174,7 @@ def _count_gdir_vs_ppo(v: View, best: bool):
                         mine,
                         v.first(e, p),
                         fmt=lambda x: "-" if x >= 100 else f"{x:g}",
+                        forced=FIRST_FLOOR,
                     )
                 )
             else:
@@ -196,7 +218,7 @@ def count_gdir_faster_than_ppo_everywhere(v: View):
     reading="in the mazes (Tables 8-19), each Go-Explore variant that solves with or without replay solves more runs with replay than without.",
 )
 def replay_beneficial(v: View):
-    return Part("higher solve rate with replay", ALL, tuple(replay_rate_items(v, MAZES)))
+    return Part("higher solve rate with replay", EFFECT, tuple(replay_rate_items(v, MAZES)))
 
 
 def _optimum(env: str) -> float:

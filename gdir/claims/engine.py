@@ -4,20 +4,32 @@ A claim is a predicate over a :class:`~gdir.claims.views.View`, declared with :f
 under a stable id (``C07``) with its quote, section and reading as explicit arguments.  The
 predicate returns one or more :class:`Part`: the sentence's statement(s), each a quantifier
 over :class:`Item` (an environment, a pair of agents, a step of a sequence), each item graded
-*for* (the sentence's relation holds, strictly: a tie is never a win), *tie* or *against*.
+*for* (the sentence's relation holds, strictly: a tie is never a win), *tie*, *against*, or
+*forced*: an item the environment decides whatever the agents do (both at the breadth-first
+optimum, both first solving in run 1, both solving every run, both at the line Nim's
+perfect-play opponent forces).  A forced item is uninformative: counted and shown apart, never
+an exception, and a shared best at a forced value is not a failure of "the best".
 
-The grading rule (:func:`grade`), the same for every claim:
+The grading rule (:func:`grade`), the same for every claim, over the informative items:
 
-- the quantifier's threshold: ``all`` (a universal, a superlative, a definite statement about
-  named cells, a generic statement of an effect): every item for; ``most`` ("most", "often"):
-  more than half of all items for (a tie is not for); ``trend`` ("generally", "tend to",
-  "in general", "overall" over unnamed environments): more items for than against, ties set
-  aside and counted; ``some`` ("can", "may", "could", "some"): at least one item for;
+- the quantifier's threshold: ``all`` (a strict universal: "only", "all", "every", "never",
+  "always", "the best", a definite statement about named cells): every item for; ``effect``
+  (a generic statement of an effect: "GDIR helps", "replay leads to"): every item for;
+  ``most`` ("most", "often"): more than half of the items for (a tie is not for); ``trend``
+  ("generally", "tend to", "in general", "overall" over unnamed environments): more items for
+  than against, ties set aside and counted; ``some`` ("can", "may", "could", "some"): at least
+  one item for;
 - **holds**: the threshold is met;
-- **holds with exceptions**: not met, but the direction is right on balance (more items for
-  than against): the items against and the ties are the exceptions, listed;
-- **fails**: as many items against as for, or more;
+- **holds, ties only**: not met, but no item is against: only ties stand in its way;
+- **holds with counterexamples**: not met, some items against, but more for than against; never
+  for a strict universal, which one real counterexample refutes;
+- **fails**: as many items against as for, or more; a strict universal with an item against;
+  a statement whose every item is forced (nothing decides it);
 - **not checkable**: a cell the claim reads is not in the view (the view names it).
+
+"Holds with exceptions" is split in two because the two are different findings: ties only say
+the data cannot separate the agents where the sentence says one is better; a counterexample says
+the data separate them the other way.
 
 A claim's verdict is the worst of its parts'.  A lenient reading, where the text invites one,
 is a second predicate with its own verdict, shown beside the headline, never instead of it.
@@ -30,27 +42,42 @@ import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-FOR, TIE, AGAINST = "for", "tie", "against"
-ALL, MOST, TREND, SOME = "all", "most", "trend", "some"
-QUANTIFIERS = (ALL, MOST, TREND, SOME)
-HOLDS, EXCEPTIONS, FAILS, NA = "holds", "holds with exceptions", "fails", "not checkable"
+FOR, TIE, AGAINST, FORCED = "for", "tie", "against", "forced"
+OUTCOMES = (FOR, TIE, AGAINST, FORCED)
+ALL, EFFECT, MOST, TREND, SOME = "all", "effect", "most", "trend", "some"
+QUANTIFIERS = (ALL, EFFECT, MOST, TREND, SOME)
+HOLDS, TIES, EXCEPTIONS, FAILS, NA = (
+    "holds",
+    "holds, ties only",
+    "holds with counterexamples",
+    "fails",
+    "not checkable",
+)
 #: Verdicts from best to worst (a claim's verdict is its worst part's).
-ORDER = (HOLDS, EXCEPTIONS, FAILS, NA)
+ORDER = (HOLDS, TIES, EXCEPTIONS, FAILS, NA)
 #: The threshold of each quantifier, in words (rendered with the rule).
 THRESHOLDS = {
-    ALL: "every item for",
+    ALL: "every item for, and one item against refutes it",
+    EFFECT: "every item for",
     MOST: "more than half of all items for (a tie is not for)",
     TREND: "more items for than against (ties set aside, and counted)",
     SOME: "at least one item for",
 }
 
 _ID = re.compile(r"C\d{2,3}")
+#: The run budget: an unsolved first solve counts as run 100; 100 runs solved is every run.
+BUDGET = 100
+#: The values the environment forces on every agent (``compare(..., forced=...)``): no agent
+#: first solves before run 1, none solves more than every run.
+FIRST_FLOOR = (1.0, "run 1 is the floor")
+SOLVE_CEILING = (float(BUDGET), "every run solved is the ceiling")
 
 
 def grade(quantifier: str, n_for: int, n_tie: int, n_against: int) -> str:
-    """The verdict of one part: its quantifier's threshold, else the balance of for and against."""
+    """The verdict of one part from its informative items (forced ones set aside): its
+    quantifier's threshold, else ties only, else the balance of for and against."""
     n = n_for + n_tie + n_against
-    if quantifier == ALL:
+    if quantifier in (ALL, EFFECT):
         met = n > 0 and n_for == n
     elif quantifier == MOST:
         met = n_for > n / 2
@@ -62,25 +89,45 @@ def grade(quantifier: str, n_for: int, n_tie: int, n_against: int) -> str:
         raise ValueError(f"quantifier {quantifier!r}; valid: {', '.join(QUANTIFIERS)}")
     if met:
         return HOLDS
-    return EXCEPTIONS if n_for > n_against else FAILS
+    if n_for <= n_against or (quantifier == ALL and n_against):
+        return FAILS
+    return TIES if n_against == 0 else EXCEPTIONS
 
 
 @dataclass(frozen=True)
 class Item:
-    """One thing a statement quantifies over, graded for / tie / against."""
+    """One thing a statement quantifies over, graded for / tie / against / forced."""
 
     label: str
     """What is compared, in words: ``walled-maze-10: Explore-Count GDIR vs Explore-Count``."""
     outcome: str
     detail: str = ""
     """The deciding numbers: ``34 vs 42``."""
+    why: str = ""
+    """For a forced item, what forces it: ``the breadth-first optimum``."""
 
     def __post_init__(self) -> None:
-        if self.outcome not in (FOR, TIE, AGAINST):
+        if self.outcome not in OUTCOMES:
             raise ValueError(f"item outcome {self.outcome!r}")
+        if (self.outcome == FORCED) != bool(self.why):
+            raise ValueError("a forced item, and only a forced item, names what forces it")
 
     def text(self) -> str:
         return f"{self.label} ({self.detail})" if self.detail else self.label
+
+    def said(self) -> str:
+        """The item with its outcome in words: ``hanoi-3: A vs B: tie at 9``, ``...: 21 vs 8, against``."""
+        head, _, rest = self.detail.partition(";")
+        a, sep, b = head.partition(" vs ")
+        tail = f";{rest}" if rest else ""
+        if self.outcome in (TIE, FORCED) and sep and a.strip() == b.strip():
+            at = "both unsolved" if a.strip() == "-" else f"tie at {a.strip()}"
+            why = f", {self.why}" if self.outcome == FORCED else ""
+            return f"{self.label}: {at}{why}{tail}"
+        if self.outcome == FORCED:
+            return f"{self.label}: {self.detail}, {self.why}"
+        word = {FOR: "for", TIE: "tie", AGAINST: "against"}[self.outcome]
+        return f"{self.label}: {self.detail}, {word}" if self.detail else f"{self.label}: {word}"
 
     @property
     def key(self) -> str:
@@ -107,6 +154,7 @@ class Part:
 
     @property
     def counts(self) -> tuple[int, int, int]:
+        """For, tie, against: the informative items."""
         return self.count(FOR), self.count(TIE), self.count(AGAINST)
 
     @property
@@ -114,14 +162,23 @@ class Part:
         return grade(self.quantifier, *self.counts)
 
     def exceptions(self) -> list[Item]:
-        """Items against, then ties (for ``some``: none; the quantifier needs one item only)."""
+        """Items against, then ties (for ``some``: none; the quantifier needs one item only).
+        Forced items are never exceptions (:meth:`forced`)."""
         if self.quantifier == SOME:
             return []
         return [i for i in self.items if i.outcome == AGAINST] + [i for i in self.items if i.outcome == TIE]
 
+    def forced(self) -> list[Item]:
+        """The uninformative items: decided by the environment, not by the agents."""
+        return [i for i in self.items if i.outcome == FORCED]
+
     def tally(self) -> str:
         f, t, a = self.counts
-        return f"{f} for, {t} tie{'s' * (t != 1)}, {a} against ({self.quantifier}: {THRESHOLDS[self.quantifier]})"
+        u = self.count(FORCED)
+        forced = f", {u} forced" if u else ""
+        return (
+            f"{f} for, {t} tie{'s' * (t != 1)}, {a} against{forced} ({self.quantifier}: {THRESHOLDS[self.quantifier]})"
+        )
 
 
 @dataclass(frozen=True)
@@ -146,8 +203,10 @@ class Verdict:
         worst = max(self.parts, key=lambda p: ORDER.index(p.status))
         exc = worst.exceptions()
         more = f" (+{len(exc) - limit} more)" if len(exc) > limit else ""
-        tail = f"; exceptions: {'; '.join(i.text() for i in exc[:limit])}{more}" if exc else ""
-        return f"{worst.what}: {worst.counts[0]} for, {worst.counts[1]} tie, {worst.counts[2]} against{tail}"
+        tail = f"; exceptions: {'; '.join(i.said() for i in exc[:limit])}{more}" if exc else ""
+        u = worst.count(FORCED)
+        forced = f", {u} forced" if u else ""
+        return f"{worst.what}: {worst.counts[0]} for, {worst.counts[1]} tie, {worst.counts[2]} against{forced}{tail}"
 
 
 class Missing(LookupError):
@@ -161,9 +220,12 @@ def _nan(x) -> bool:
     return x is None or (isinstance(x, float) and math.isnan(x))
 
 
-def compare(label: str, a: float, b: float, lower_is_better: bool = True, fmt=None) -> Item:
+def compare(
+    label: str, a: float, b: float, lower_is_better: bool = True, fmt=None, forced: tuple | None = None
+) -> Item:
     """``a`` better than ``b`` (strictly): for; equal: tie; worse: against.  NaN (unsolved, no
-    value) is the worst value; two NaNs are a tie."""
+    value) is the worst value; two NaNs are a tie.  ``forced``: ``(value, why)``, the value the
+    environment forces (the best any agent can reach): both at it is a forced item."""
     f = fmt or _fmt
     detail = f"{f(a)} vs {f(b)}"
     if _nan(a) and _nan(b):
@@ -173,6 +235,8 @@ def compare(label: str, a: float, b: float, lower_is_better: bool = True, fmt=No
     if _nan(a):
         return Item(label, AGAINST, detail)
     if a == b:
+        if forced is not None and forced[0] is not None and a == forced[0]:
+            return Item(label, FORCED, detail, forced[1])
         return Item(label, TIE, detail)
     better = a < b if lower_is_better else a > b
     return Item(label, FOR if better else AGAINST, detail)
@@ -369,8 +433,6 @@ def by_id(cid: str) -> Claim:
 
 
 # --- formatting ---------------------------------------------------------------------------------
-
-BUDGET = 100
 
 
 def _fmt(x) -> str:

@@ -18,7 +18,7 @@ from gdir.claims.common import (
     solved_fraction,
     unsolved_item,
 )
-from gdir.claims.engine import ALL, MOST, Part, check, claim, compare
+from gdir.claims.engine import ALL, EFFECT, MOST, Part, check, claim, compare
 from gdir.claims.views import View
 
 DIFFICULTY = (
@@ -186,4 +186,4 @@ def mountaincar_challenging(v: View):
     notes="'competitive' names no standard of comparison; the weakest reading that the tables can refute is taken.",
 )
 def ppo_competitive(v: View):
-    return ppo_solves(v, PPO_ENVS)
+    return ppo_solves(v, PPO_ENVS, quantifier=EFFECT)

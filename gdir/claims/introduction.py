@@ -20,7 +20,7 @@ from gdir.claims.common import (
     twin_items,
     twin_pairs,
 )
-from gdir.claims.engine import ALL, Part, claim
+from gdir.claims.engine import EFFECT, Part, claim
 from gdir.claims.views import View
 
 SECTION = "1 Introduction"
@@ -28,7 +28,7 @@ SECTION = "1 Introduction"
 
 @claim(
     "C44",
-    beyond=beyond_gdir_faster("all"),
+    beyond=beyond_gdir_faster(EFFECT),
     section=SECTION,
     paragraph="Our Contributions",
     tables=(1, 3),
@@ -73,8 +73,8 @@ def contribution_gdir_faster(v: View):
 def contribution_replay(v: View):
     consistent = [repeats_solution(v, e, a) for e in MAZES for a in GO_EXPLORE if v.solved(e, a, True)]
     return [
-        Part("higher solve rate with replay", ALL, tuple(replay_rate_items(v, MAZES))),
-        Part("with replay, every run after the first solve solves", ALL, tuple(consistent)),
+        Part("higher solve rate with replay", EFFECT, tuple(replay_rate_items(v, MAZES))),
+        Part("with replay, every run after the first solve solves", EFFECT, tuple(consistent)),
     ]
 
 
@@ -95,4 +95,4 @@ def contribution_replay(v: View):
 )
 def satisficing_replay_repeats(v: View):
     items = [repeats_solution(v, e, a) for e in PAPER_ENVS for a in GO_EXPLORE if v.solved(e, a, True)]
-    return Part("with replay, every run after the first solve solves", ALL, tuple(items))
+    return Part("with replay, every run after the first solve solves", EFFECT, tuple(items))

@@ -20,7 +20,7 @@ from gdir.claims.common import (
     random_agent,
     random_key,
 )
-from gdir.claims.engine import ALL, Part, check, claim, fs
+from gdir.claims.engine import ALL, EFFECT, Part, check, claim, fs
 from gdir.claims.views import View
 
 SECTION = "3 Methods"
@@ -67,7 +67,7 @@ def random_worst_case(v: View):
 )
 def ppo_superior_continuous(v: View):
     items = [faster(v, e, p, b) for e in CONTINUOUS for p in PPO for b in ("random", "td-train", "q-train")]
-    return Part("PPO faster than Random, TD and Q", ALL, tuple(items))
+    return Part("PPO faster than Random, TD and Q", EFFECT, tuple(items))
 
 
 @claim(
@@ -96,7 +96,7 @@ def count_policy_solves_tougher(v: View):
                         f"{e}: {lab(c)}, where {lab(g)} is unsolved", v.solved(e, c), f"first solve {fs(v.first(e, c))}"
                     )
                 )
-    return Part("Go-Explore-Count solves where Go-Explore does not", ALL, tuple(items))
+    return Part("Go-Explore-Count solves where Go-Explore does not", EFFECT, tuple(items))
 
 
 @claim(
@@ -129,4 +129,7 @@ def gdir_correlation_preferable(v: View):
     for r in RANGES:
         s, n = v.sets_solved("walled-maze-100", random_agent(r))
         b.append(check(f"[-{r},0]", s > 0, f"{s}/{n} trials solve"))
-    return [Part("the correlated GDIR solves faster", ALL, tuple(a)), Part("solving does not need it", ALL, tuple(b))]
+    return [
+        Part("the correlated GDIR solves faster", EFFECT, tuple(a)),
+        Part("solving does not need it", ALL, tuple(b)),
+    ]

@@ -6,11 +6,11 @@ import sys
 
 from gdir.claims import coverage
 from gdir.claims.audit import EVALUATIONS, Across, Audit, audit, clean_cell_ids, turned, worse
-from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, THRESHOLDS, Verdict
+from gdir.claims.engine import EXCEPTIONS, FAILS, HOLDS, NA, ORDER, THRESHOLDS, TIES, Verdict
 from gdir.claims.stats import REPS, SEED
 from gdir.claims.views import CLEAN_ROOT, DuplicateRow, ResultsMissing, load, results_folder
 
-SHORT = {HOLDS: "holds", EXCEPTIONS: "exceptions", FAILS: "fails", NA: "n/a"}
+SHORT = {HOLDS: "holds", TIES: "ties only", EXCEPTIONS: "counterexamples", FAILS: "fails", NA: "n/a"}
 LIMIT = 12
 """Exceptions listed per part (the rest counted)."""
 
@@ -36,8 +36,10 @@ def _across_text(a: Across, what: str) -> str:
         return f"n/a (no {what} varies a cell it reads)"
     c = a.counts
     parts = [f"keeps its grade ({a.reference}) or better in {a.keeping()}/{a.varied} {what}s; holds in {c[HOLDS]}"]
+    if c[TIES]:
+        parts.append(f"ties only in {c[TIES]}")
     if c[EXCEPTIONS]:
-        parts.append(f"with exceptions in {c[EXCEPTIONS]}")
+        parts.append(f"with counterexamples in {c[EXCEPTIONS]}")
     if c[FAILS]:
         parts.append(f"fails in {c[FAILS]} ({', '.join(a.views[FAILS][:LIMIT])}{', ...' if c[FAILS] > LIMIT else ''})")
     if c[NA]:
@@ -51,11 +53,12 @@ def _across_text(a: Across, what: str) -> str:
 
 
 def _short_across(a: Across) -> str:
-    """holds / with exceptions / fails (/ not checkable) of the views that vary a cell it reads."""
+    """holds / ties only / with counterexamples / fails (/ not checkable) of the views that vary a
+    cell it reads."""
     if not a.varied:
         return "n/a"
     c = a.counts
-    return f"{c[HOLDS]}/{c[EXCEPTIONS]}/{c[FAILS]}" + (f"/{c[NA]}" if c[NA] else "")
+    return f"{c[HOLDS]}/{c[TIES]}/{c[EXCEPTIONS]}/{c[FAILS]}" + (f"/{c[NA]}" if c[NA] else "")
 
 
 def _verdict_lines(name: str, v: Verdict) -> list[str]:
@@ -67,7 +70,11 @@ def _verdict_lines(name: str, v: Verdict) -> list[str]:
         exc = p.exceptions()
         if exc:
             more = f" (+{len(exc) - LIMIT} more)" if len(exc) > LIMIT else ""
-            line += f". Exceptions: {'; '.join(i.text() for i in exc[:LIMIT])}{more}"
+            line += f". Exceptions: {'; '.join(i.said() for i in exc[:LIMIT])}{more}"
+        forced = p.forced()
+        if forced:
+            more = f" (+{len(forced) - LIMIT} more)" if len(forced) > LIMIT else ""
+            line += f". Forced (uninformative): {'; '.join(i.said() for i in forced[:LIMIT])}{more}"
         if p.quantifier == "some" and p.count("for"):
             firsts = [i.text() for i in p.items if i.outcome == "for"][:3]
             line += f". For: {'; '.join(firsts)}"
@@ -87,10 +94,12 @@ def rule_lines() -> list[str]:
         "pairs of agents, steps of a sequence); each item is **for** (the stated relation holds, strictly:",
         "a tie is never a win, a shared best is not 'the best'), a **tie**, or **against**.",
         "",
-        f"- Quantifier thresholds: **all** (a universal, a superlative, a definite statement about named cells, a generic statement of an effect): {q['all']}; **most** ('most', 'often'): {q['most']}; **trend** ('generally', 'tend to', 'in general', 'overall' over unnamed environments): {q['trend']}; **some** ('can', 'may', 'could', 'some'): {q['some']}.",
+        "- An item the environment **forces** is uninformative: both agents at the breadth-first optimum (in Nim the line the perfect-play opponent forces on every solver), both first solving in run 1 (the floor), both solving every run (the ceiling). It is counted and listed apart, never an exception, and a shared best at a forced value is not a failure of 'the best'. The grade is decided by the other items.",
+        f"- Quantifier thresholds: **all** (a strict universal: 'only', 'all', 'every', 'never', 'always', 'the best', 'worst-case for all', a definite statement about named cells): {q['all']}; **effect** (a generic statement of an effect: 'GDIR helps', 'replay leads to'): {q['effect']}; **most** ('most', 'often'): {q['most']}; **trend** ('generally', 'tend to', 'in general', 'overall' over unnamed environments): {q['trend']}; **some** ('can', 'may', 'could', 'some'): {q['some']}.",
         "- **holds**: the threshold is met.",
-        "- **holds with exceptions**: the threshold is not met but the direction is right on balance (more items for than against); the items against and the ties are listed as the exceptions.",
-        "- **fails**: as many items against as for, or more.",
+        "- **holds, ties only**: the threshold is not met, but no item is against: only ties stand in the way.",
+        "- **holds with counterexamples**: the threshold is not met, some items are against, but more are for than against; never for a strict universal, which one real counterexample refutes. The two grades are apart because they are different findings: a tie says the data cannot separate the agents, a counterexample says they separate them the other way.",
+        "- **fails**: as many items against as for, or more; a strict universal with an item against; a statement whose every item is forced (nothing decides it).",
         "- **not checkable**: a cell the claim reads is missing from that view (named); sentences the tables cannot decide are listed at the end with the reason.",
         "- A statement with several parts (a and b) takes its worst part's verdict. A sentence with two statements is two claims.",
         "- Learning speed is the first solve run (unsolved = the run budget, 100; PPO: the mean of its 10 sets, the paper's rule), and it is compared on the **Train rows** of TD-Learning and Q-Learning: their Test rows are greedy runs after a 100-run training phase. Minimum steps (efficiency) use both rows.",
@@ -100,12 +109,15 @@ def rule_lines() -> list[str]:
 
 
 def _counts(audits: list[Audit]) -> list[str]:
-    lines = ["| evaluation | holds | holds with exceptions | fails | not checkable |", "|---|---:|---:|---:|---:|"]
+    lines = [
+        "| evaluation | holds | holds, ties only | holds with counterexamples | fails | not checkable |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
     for w in EVALUATIONS:
         c = {k: 0 for k in ORDER}
         for a in audits:
             c[a.verdict(w).status] += 1
-        lines.append(f"| {w} | {c[HOLDS]} | {c[EXCEPTIONS]} | {c[FAILS]} | {c[NA]} |")
+        lines.append(f"| {w} | {c[HOLDS]} | {c[TIES]} | {c[EXCEPTIONS]} | {c[FAILS]} | {c[NA]} |")
     return lines
 
 
@@ -121,6 +133,7 @@ def findings(audits: list[Audit]) -> list[str]:
     quirks, what does not survive other seeds or instances, each with its deciding numbers."""
     fail = [a for a in audits if a.published.status == FAILS]
     exc = [a for a in audits if a.published.status == EXCEPTIONS]
+    ties = [a for a in audits if a.published.status == TIES]
     quirks = [a for a in audits if worse(a.clean.status, a.paper.status) and a.clean.status != NA]
     clean_better = [a for a in audits if worse(a.paper.status, a.clean.status) and a.paper.status != NA]
     ours = [a for a in audits if a.paper.status != a.published.status]
@@ -132,8 +145,8 @@ def findings(audits: list[Audit]) -> list[str]:
         "## Findings",
         "",
         f"{n} claims. On the paper's own numbers {sum(a.published.status == HOLDS for a in audits)} hold, "
-        f"{len(exc)} hold with exceptions and {len(fail)} fail; {len(quirks)} lose their verdict when the code's quirks are "
-        f"switched off (clean fidelity); of those that hold (with or without exceptions) on our paper-fidelity results, "
+        f"{len(ties)} hold with ties only, {len(exc)} hold with counterexamples and {len(fail)} fail; {len(quirks)} lose their verdict when the code's quirks are "
+        f"switched off (clean fidelity); of those that hold (in any of the three grades) on our paper-fidelity results, "
         f"{len(seeds)} keep their grade in at most half of the other seeds and {len(inst)} in at most half of the other "
         "environment instances.",
         "",
@@ -141,8 +154,10 @@ def findings(audits: list[Audit]) -> list[str]:
         "",
     ]
     lines += [f"- {_finding(a, a.published)}" for a in fail] or ["- none"]
-    lines += ["", f"**Hold only with exceptions on the paper's own numbers** ({len(exc)}):", ""]
+    lines += ["", f"**Hold with counterexamples on the paper's own numbers** ({len(exc)}):", ""]
     lines += [f"- {_finding(a, a.published)}" for a in exc] or ["- none"]
+    lines += ["", f"**Hold with ties only on the paper's own numbers** ({len(ties)}):", ""]
+    lines += [f"- {_finding(a, a.published)}" for a in ties] or ["- none"]
     lines += ["", f"**Hold only because of the code's quirks** (paper fidelity better than clean; {len(quirks)}):", ""]
     lines += [
         f"- {_finding(a, a.clean)} (paper fidelity: {a.paper.status}, clean: {a.clean.status})" for a in quirks
@@ -273,7 +288,7 @@ def render(audits: list[Audit]) -> str:
     ]
     lines += ["## Overview", ""] + _counts(audits) + [""]
     lines += [
-        "Seeds and instances: the views that change a cell the claim reads, as holds / with exceptions / fails (/ not checkable).",
+        "Seeds and instances: the views that change a cell the claim reads, as holds / ties only / with counterexamples / fails (/ not checkable).",
         "",
         "| id | where | claim | published | paper | clean | seeds | instances |",
         "|---|---|---|---|---|---|---|---|",

@@ -25,7 +25,7 @@ from gdir.claims.common import (
     unsolved_item,
     with_r_faster,
 )
-from gdir.claims.engine import ALL, SOME, Comparison, Part, check, claim, compare, fs
+from gdir.claims.engine import ALL, EFFECT, FIRST_FLOOR, SOME, Comparison, Part, check, claim, compare, fs
 from gdir.claims.views import View
 
 SECTION = "5.2 Continuous state environments"
@@ -196,8 +196,8 @@ def go_step_long_trajectories(v: View):
         for gos, ec in (((GE, GEC), EC), ((GEG, GECG), ECG)):
             best = min(v.first(e, a) for a in gos)
             who = " / ".join(lab(a) for a in gos)
-            items.append(compare(f"{e}: best of {who} vs {lab(ec)}", best, v.first(e, ec), fmt=fs))
-    return Part("the Go variants first solve earlier", ALL, tuple(items))
+            items.append(compare(f"{e}: best of {who} vs {lab(ec)}", best, v.first(e, ec), fmt=fs, forced=FIRST_FLOOR))
+    return Part("the Go variants first solve earlier", EFFECT, tuple(items))
 
 
 @claim(

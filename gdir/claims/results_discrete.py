@@ -30,7 +30,7 @@ from gdir.claims.common import (
     twin_pairs,
     unsolved_item,
 )
-from gdir.claims.engine import ALL, MOST, TREND, Part, _fmt, check, claim, compare, fs
+from gdir.claims.engine import ALL, EFFECT, MOST, TREND, Part, _fmt, check, claim, compare, fs
 from gdir.claims.views import View
 
 SECTION = "5.1 Discrete state environments"
@@ -166,7 +166,7 @@ def baselines_fail_complex(v: View):
                 f"{n} of {len(COMPLEX)} complex environments unsolved",
             )
         )
-    return Part("often failing to solve", ALL, tuple(items))
+    return Part("often failing to solve", EFFECT, tuple(items))
 
 
 @claim(
@@ -204,7 +204,12 @@ def _td_best(v: View, lenient: bool):
     for e in UNWALLED:
         best = finite_min(v.stat(e, a, "steps_min") for a in others)
         who = [lab(a) for a in others if v.stat(e, a, "steps_min") == best]
-        item = compare(f"{e}: TD-Learning's better row vs the best other ({', '.join(who)})", _td_best_row(v, e), best)
+        item = compare(
+            f"{e}: TD-Learning's better row vs the best other ({', '.join(who)})",
+            _td_best_row(v, e),
+            best,
+            forced=v.forced_steps(e),
+        )
         items.append(tie_as_for(item) if lenient else item)
     return Part("TD-Learning has the lowest minimum steps", ALL, tuple(items))
 
@@ -255,7 +260,7 @@ def traditional_efficient_small(v: View):
                     f"{_fmt(mine)} vs {_fmt(best)}",
                 )
             )
-    return Part("traditional RL efficient in small environments", ALL, tuple(items))
+    return Part("traditional RL efficient in small environments", EFFECT, tuple(items))
 
 
 @claim(
@@ -277,7 +282,7 @@ def ec_quite_well_complex(v: View):
         mine = v.stat(e, EC, "steps_min")
         ok = not math.isnan(mine) and (math.isnan(best) or mine <= best)
         items.append(check(f"{e}: Explore-Count vs the lowest without GDIR", ok, f"{_fmt(mine)} vs {_fmt(best)}"))
-    return Part("Explore-Count solves efficiently", ALL, tuple(items))
+    return Part("Explore-Count solves efficiently", EFFECT, tuple(items))
 
 
 _GO_PAIRS = ((GE, EC), (GEG, ECG), (GEC, EC), (GECG, ECG))
@@ -369,4 +374,4 @@ def _gec_lenient(v: View):
     ),
 )
 def gec_mitigates_go(v: View):
-    return Part("Go-Explore-Count first solves earlier", ALL, tuple(_gec_vs_ge(v)))
+    return Part("Go-Explore-Count first solves earlier", EFFECT, tuple(_gec_vs_ge(v)))

@@ -78,7 +78,8 @@ def scores(tables: dict, comp: Comparison, axis: str):
     """Score matrices (runs x tasks) of X and Y over seeds (run k = trial k, PPO set k; a
     seed-invariant cell has the same value in every run) or instances (run s = instance s of
     the unwalled mazes and classic control).  Each side keeps the runs in which all its task
-    cells exist.  Returns (x, y, (runs of x, runs of y), tasks) or None."""
+    cells exist.  Returns (x, y, (runs of x, runs of y), tasks) or None: the runs as lists of
+    run numbers (trial k, instance draw j)."""
     table, invariant = tables[axis]
     sign = -1.0 if comp.lower_is_better else 1.0
     tasks = [t for t in comp.tasks if all(k in table for k in t)]
@@ -98,4 +99,4 @@ def scores(tables: dict, comp: Comparison, axis: str):
     (x, rx), (y, ry) = side(0), side(1)
     if len(rx) == 0 or len(ry) == 0 or (len(rx) < 2 and len(ry) < 2):
         return None
-    return x, y, (len(rx), len(ry)), len(tasks)
+    return x, y, (rx, ry), len(tasks)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -179,6 +180,18 @@ class View:
         rows = self.rows.get(k)
         return bool(rows) and (not own_repetitions(k[1]) or len(rows) >= REPETITIONS)
 
+    def forced_steps(self, env: str) -> tuple[float, str] | None:
+        """``(steps, why)``: the fewest steps any solver can take in the view's instance of
+        ``env`` (its breadth-first optimum; in Nim the line the perfect-play opponent forces),
+        for :func:`~gdir.claims.engine.compare`'s ``forced``; None where it is not a graph."""
+        full = next((r["cell_id"].split("/")[0] for k, rows in self.rows.items() if k[0] == env for r in rows), env)
+        steps = _optimum(full)
+        if steps is None:
+            return None
+        if env_family(env) == "nim":
+            return float(steps), "the perfect-play opponent forces it"
+        return float(steps), "the breadth-first optimum"
+
     def envs(self) -> list[str]:
         """The base env ids of the view's cells."""
         return sorted({k[0] for k in self.rows})
@@ -249,6 +262,16 @@ class View:
         """steps_min / steps_max / steps_avg / first_solve_memory; NaN when unsolved; several
         rows (random-range trials): the mean over the solved ones (the paper's Avg rows)."""
         return self._memo("stat", env, agent, replay, col)
+
+
+@cache
+def _optimum(env: str) -> int | None:
+    from gdir.beyond import optimum
+
+    try:
+        return optimum(env)
+    except (KeyError, ValueError):
+        return None
 
 
 # --- frames: synthetic rows, the published numbers, the results folders ------------------------
