@@ -31,6 +31,7 @@ from __future__ import annotations
 import zlib
 from contextlib import contextmanager
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
@@ -153,6 +154,107 @@ def probability_of_improvement(
     return Estimate(point, lo, hi, min(x.shape[0], y.shape[0]))
 
 
+# --- typicality of one draw among others ----------------------------------------------------
+#
+# The IQM's interval answers "where does this cell's typical first solve lie?"; it narrows as
+# draws are added, so a single draw (the paper's or any of ours) falls outside it often.  "Is the
+# paper's draw typical?" compares the paper's one value with the other draws themselves: its
+# mid-rank percentile among them, and whether that lies in their central 95 %.
+
+TYPICAL_TAIL = Fraction(1, 40)
+"""Share of the draws on each side outside their central 95 % (a prediction range)."""
+ALPHA = 0.05
+"""Level at which the report calls a tail of the percentiles non-uniform (binomial test)."""
+
+
+def _percentile(x: float, draws) -> Fraction:
+    """Share of ``draws`` below ``x``, ties counted half, as an exact fraction."""
+    d = np.asarray(draws, dtype=np.float64)
+    return Fraction(2 * int((d < x).sum()) + int((d == x).sum()), 2 * len(d))
+
+
+def midrank_percentile(x: float, draws) -> float:
+    """Share of ``draws`` below ``x``, ties counted half (0: below every draw, 1: above all)."""
+    return float(_percentile(x, draws))
+
+
+def _side(q: Fraction) -> str | None:
+    return "earlier" if q < TYPICAL_TAIL else "later" if q > 1 - TYPICAL_TAIL else None
+
+
+def side(x: float, draws) -> str | None:
+    """``earlier`` (first solve before the central 95 % of ``draws``: an easier draw), ``later``
+    or None (typical).  Exact in rationals: with 20 draws, a value tied with the earliest draw
+    (percentile 2.5) is typical, one below every draw (0) is not."""
+    return _side(_percentile(x, draws))
+
+
+def _leave_one_out(draws) -> list[Fraction]:
+    """The percentile of each of ``draws`` among the others."""
+    d = np.asarray(draws, dtype=np.float64)
+    return [_percentile(d[j], np.delete(d, j)) for j in range(len(d))] if len(d) >= 2 else []
+
+
+def typicality(paper: float | None, draws) -> dict | None:
+    """The paper's value among ``draws``: its percentile and side (None: typical), and from the
+    same draws, each in turn against the others (leave-one-out), the chance that a random draw
+    is ``earlier``, ``later`` or below the 5th percentile: the null, with the draws' own ties and
+    number (20 distinct values: 1/20 each side).  None without a paper value or draws."""
+    if paper is None or draws is None or len(draws) == 0:
+        return None
+    q = _percentile(paper, draws)
+    loo = _leave_one_out(draws)
+    rate = (lambda f: sum(map(f, loo)) / len(loo)) if loo else (lambda f: 0.0)
+    return {
+        "percentile": float(q),
+        "side": _side(q),
+        "null_earlier": rate(lambda x: _side(x) == "earlier"),
+        "null_later": rate(lambda x: _side(x) == "later"),
+        "null_below_5": rate(lambda x: x < Fraction(1, 20)),
+    }
+
+
+def binomial_p(k: int, n: int, p: float) -> float | None:
+    """Two-sided binomial test (``scipy.stats.binomtest``) of ``k`` of ``n`` against rate ``p``."""
+    from scipy import stats
+
+    if n == 0:
+        return None
+    if p <= 0.0 or p >= 1.0:  # a tail no draw can reach: any flag is impossible under the null
+        return 1.0 if k == round(p * n) else 0.0
+    return float(stats.binomtest(k, n, p).pvalue)
+
+
+def typicality_summary(cells, axis: str) -> dict:
+    """Over the cells with a paper value and draws on ``axis`` (``seeds``: the seed-dependent
+    cells only), the paper's atypical cells per side against the leave-one-out null, with a
+    binomial test per side and of both sides together; and the measures that read the IQM's
+    interval (the paper's value and each draw outside it), for comparison."""
+    sel = [e for e in cells if isinstance(e[axis], dict) and e[axis].get("paper") is not None
+           and not (axis == "seeds" and e["seed_invariant"])]
+    n = len(sel)
+    out = {"cells": n, "draws": sorted({e[axis]["n"] for e in sel})}
+    t = [e[axis]["paper"] for e in sel]
+    for s in ("earlier", "later"):
+        out[s] = sum(x["side"] == s for x in t)
+        out[f"{s}_by_env"] = {}
+        for e in sel:
+            if e[axis]["paper"]["side"] == s:
+                out[f"{s}_by_env"][e["env"]] = out[f"{s}_by_env"].get(e["env"], 0) + 1
+        out[f"null_{s}"] = sum(x[f"null_{s}"] for x in t)
+        out[f"p_{s}"] = binomial_p(out[s], n, out[f"null_{s}"] / n) if n else None
+    out["atypical"] = out["earlier"] + out["later"]
+    out["null_atypical"] = out["null_earlier"] + out["null_later"]
+    out["p_atypical"] = binomial_p(out["atypical"], n, out["null_atypical"] / n) if n else None
+    out["mean_percentile"] = float(np.mean([x["percentile"] for x in t])) if n else None
+    out["below_5"] = sum(x["percentile"] < 0.05 for x in t)
+    out["null_below_5"] = sum(x["null_below_5"] for x in t)
+    out["paper_outside_iqm"] = sum(not e[axis]["first_solve"].contains(e["paper"]) for e in sel)
+    out["draws_outside_iqm"] = sum(e[axis]["draws_outside_iqm"] for e in sel)
+    out["draws_total"] = sum(e[axis]["n"] for e in sel)
+    return out
+
+
 # --- the robustness report ------------------------------------------------------------------
 
 def __getattr__(name: str):
@@ -217,13 +319,19 @@ def _isna(x) -> bool:
     return x is None or x is pd.NA or (isinstance(x, float) and np.isnan(x))
 
 
-def cell_stats(sub, name: str) -> dict | None:
-    """IQM of first solve run, mean solve rate, IQM of min steps (solved only) over ``sub``'s rows."""
+def cell_stats(sub, name: str, paper: float | None = None) -> dict | None:
+    """IQM of first solve run, mean solve rate, IQM of min steps (solved only) over ``sub``'s rows;
+    the paper's first solve run among them (:func:`typicality`) and how many of the rows' own
+    first solve runs lie outside the IQM's interval."""
     if sub is None or len(sub) == 0:
         return None
+    first = _scores(sub, "first_solve_run_budget")
+    iqm = interval(first, "iqm", f"{name}/first")
     out = {
         "n": len(sub),
-        "first_solve": interval(_scores(sub, "first_solve_run_budget"), "iqm", f"{name}/first"),
+        "first_solve": iqm,
+        "paper": typicality(paper, first),
+        "draws_outside_iqm": int(sum(not iqm.contains(x) for x in first)),
         "solve_rate": interval(_scores(sub, "solve_rate"), "mean", f"{name}/rate"),
         "min_steps": None,
         "solved_cells": int((sub["solve_count"] > 0).sum()),
@@ -247,19 +355,20 @@ def robustness_report(frame, published: dict, seeds: int, instances: int, rows=N
         if t0 is None:
             continue
         name = cell.id
+        paper = None if table is None else _paper_first_solve(published, table, label)
         entry = {
             "table": table,
             "row": label,
             "env": cell.env,
             "agent": cell.agent,
             "replay": cell.replay,
-            "paper": None if table is None else _paper_first_solve(published, table, label),
+            "paper": paper,
             "ours": int(t0["first_solve_run_budget"]),
             "ours_solved": int(t0["solve_count"]) > 0,
             "draws": None if _isna(t0["random_draws"]) else int(t0["random_draws"]),
             "seed_invariant": invariant,
-            "seeds": cell_stats(by_seed, f"{name}/seeds"),
-            "instances": cell_stats(by_instance, f"{name}/instances") if by_instance is not None else "one",
+            "seeds": cell_stats(by_seed, f"{name}/seeds", paper),
+            "instances": cell_stats(by_instance, f"{name}/instances", paper) if by_instance is not None else "one",
         }
         cells.append(entry)
     from gdir import experiments as ex
@@ -267,6 +376,7 @@ def robustness_report(frame, published: dict, seeds: int, instances: int, rows=N
     envs = sorted({e["env"] for e in cells}, key=[c.env for _, _, c in rows].index)
     skipped = {env: ex.skipped_instances(env, instances) for env in envs if ex.skipped_instances(env, instances)}
     return {"seeds": seeds, "instances": instances, "reps": REPS, "cells": cells, "skipped_instances": skipped,
+            "typicality": {axis: typicality_summary(cells, axis) for axis in ("seeds", "instances")},
             "improvements": improvements(frame, seeds, instances, rows)}
 
 
@@ -333,10 +443,17 @@ def _est(e: Estimate | None, pct: bool = False) -> str:
     return f"{_fmt(e.value)} [{_fmt(e.lo)}, {_fmt(e.hi)}]"
 
 
-def _inside(stats, paper) -> str:
-    if paper is None or not isinstance(stats, dict):
+def _pct(q: float) -> str:
+    """A percentile (0-1) in percent, to 0.1 (20 draws: steps of 2.5)."""
+    return _fmt(round(100 * q, 1))
+
+
+def _typical(stats) -> str:
+    """The paper-percentile column: ``47.5``, or ``**0 earlier**`` outside the central 95 %."""
+    t = stats.get("paper") if isinstance(stats, dict) else None
+    if t is None:
         return ""
-    return "yes" if stats["first_solve"].contains(paper) else "**no**"
+    return _pct(t["percentile"]) if t["side"] is None else f"**{_pct(t['percentile'])} {t['side']}**"
 
 
 def _seed_cell(entry) -> list[str]:
@@ -344,11 +461,11 @@ def _seed_cell(entry) -> list[str]:
     if entry["seed_invariant"]:
         e = s["first_solve"] if s else None
         return ["seed-invariant", _est(e), _est(s["solve_rate"], True) if s else "", _est(s["min_steps"]) if s else "",
-                _inside(s, entry["paper"])]
+                _typical(s)]
     if s is None:
         return ["0", "?", "", "", ""]
     return [str(s["n"]), _est(s["first_solve"]), _est(s["solve_rate"], True), _est(s["min_steps"]),
-            _inside(s, entry["paper"])]
+            _typical(s)]
 
 
 def _instance_cell(entry) -> list[str]:
@@ -358,13 +475,13 @@ def _instance_cell(entry) -> list[str]:
     if s is None:
         return ["0", "?", "", "", ""]
     return [str(s["n"]), _est(s["first_solve"]), _est(s["solve_rate"], True), _est(s["min_steps"]),
-            _inside(s, entry["paper"])]
+            _typical(s)]
 
 
 HEADER = [
     "Table", "Environment", "Agent", "Paper", "Ours (trial 0)",
-    "Seeds", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper inside",
-    "Instances", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper inside",
+    "Seeds", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper percentile",
+    "Instances", "IQM first solve [95% CI]", "Solve rate", "IQM min steps", "Paper percentile",
 ]
 
 
@@ -381,23 +498,48 @@ def _rows(report) -> list[list[str]]:
     return rows
 
 
+def _p(p: float | None) -> str:
+    return "n/a" if p is None else f"{p:.2g}"
+
+
+def _verdict(t: dict, what: str) -> str:
+    """In words, from the binomial tests of the two tails: ``The paper's seeds are typical.`` or
+    ``The paper's instances are easier than most in 17 of 139 cells ...``."""
+    found = []
+    for s, word in (("earlier", "easier"), ("later", "harder")):
+        k, null, p = t[s], t[f"null_{s}"], t[f"p_{s}"]
+        if p is not None and p < ALPHA:
+            where = ", ".join(f"{env} {n}" for env, n in t[f"{s}_by_env"].items())
+            found.append(f"{word} than most in {k} of {t['cells']} cells ({where})" if k > null else
+                         f"{s} than the central 95% in fewer cells than a random draw ({k})")
+    if not found:
+        return (f"The paper's {what} are typical: atypical about as often as a random draw (no tail's binomial "
+                f"test below {ALPHA:g}).")
+    return f"The paper's {what} are " + " and ".join(found) + f", beyond chance (binomial test p < {ALPHA:g})."
+
+
+def _typicality_line(t: dict, axis: str, runs: str) -> str:
+    what = "seed-dependent cells" if axis == "seeds" else "cells"
+    return (
+        f"- Over {runs}, {t['cells']} {what} (draws per cell: {', '.join(map(str, t['draws'])) or 'none'}): the "
+        f"paper's first solve run lies outside the central 95% of the draws in {t['atypical']} cells ({t['earlier']} "
+        f"earlier, {t['later']} later), where a random draw would lie outside in {t['null_atypical']:.1f} ({t['null_earlier']:.1f} "
+        f"earlier, {t['null_later']:.1f} later; each draw in turn against the others). Binomial test of the tails: "
+        f"p = {_p(t['p_atypical'])} (earlier p = {_p(t['p_earlier'])}, later p = {_p(t['p_later'])}). "
+        + _verdict(t, "seeds" if axis == "seeds" else "instances")
+    )
+
+
 def _summary_lines(report) -> list[str]:
     cells = report["cells"]
     n_inv = sum(e["seed_invariant"] for e in cells)
-    seeded = [e for e in cells if isinstance(e["seeds"], dict) and e["paper"] is not None and not e["seed_invariant"]]
-    outside_s = [e for e in seeded if not e["seeds"]["first_solve"].contains(e["paper"])]
-    inst = [e for e in cells if isinstance(e["instances"], dict) and e["paper"] is not None]
-    outside_i = [e for e in inst if not e["instances"]["first_solve"].contains(e["paper"])]
-    seed_n = sorted({e["seeds"]["n"] for e in seeded})
-    inst_n = sorted({e["instances"]["n"] for e in inst})
+    t = report["typicality"]
     lines = [
         f"- {len(cells)} paper cells (Tables 8-19, 25-35, 37, 38); {n_inv} are seed-invariant (no random draw in "
         f"any of their runs: every seed gives the trial-0 result, so they are reported once).",
-        f"- Over seeds (trials 1-{report['seeds']}; runs per cell present: {', '.join(map(str, seed_n)) or 'none'}): "
-        f"the paper's first solve run lies outside the 95% interval of the IQM for {len(outside_s)} of "
-        f"{len(seeded)} seed-dependent cells.",
-        f"- Over instances ({report['instances']} per environment; present: {', '.join(map(str, inst_n)) or 'none'}): "
-        f"outside for {len(outside_i)} of {len(inst)} cells. {_one_instance(cells)} (fixed structure and start).",
+        _typicality_line(t["seeds"], "seeds", f"seeds (trials 1-{report['seeds']})"),
+        _typicality_line(t["instances"], "instances", f"instances ({report['instances']} per environment)")
+        + f" {_one_instance(cells)} (fixed structure and start).",
     ]
     skipped = report.get("skipped_instances") or {}
     if skipped:
@@ -407,6 +549,46 @@ def _summary_lines(report) -> list[str]:
             f"start or the door walled in by bricks) tests no exploration and is skipped, the next number taken: {listed}."
         )
     return lines
+
+
+def _share(k: int, n: int) -> str:
+    return f"{k:,} ({100 * k / n:.0f}%)"
+
+
+MEASURES_HEADER = ["Question", "Seeds", "Instances"]
+
+
+def _measures_rows(report) -> list[list[str]]:
+    """The paper's draw among the draws, beside what the IQM's interval says of it (issue 26):
+    one row per question, a column per axis."""
+    ts = [report["typicality"][axis] for axis in ("seeds", "instances")]
+
+    def row(question, f):
+        return [question] + [f(t) if t["cells"] else "" for t in ts]
+
+    def against(k, null, n, p=None):
+        test = "" if p is None else f", binomial p = {_p(p)}"
+        return f"{_share(k, n)}; a random draw: {null:.1f}{test}"
+
+    return [
+        row("Cells", lambda t: f"{t['cells']}"),
+        row("The paper's value outside the IQM's 95% interval",
+            lambda t: _share(t["paper_outside_iqm"], t["cells"])),
+        row("Each draw outside that same interval",
+            lambda t: f"{t['draws_outside_iqm']:,} of {t['draws_total']:,} ({100 * t['draws_outside_iqm'] / t['draws_total']:.0f}%)"),
+        row("The paper's percentile among the draws, mean over cells (50 expected)",
+            lambda t: f"{100 * t['mean_percentile']:.1f}"),
+        row("The paper's value within the central 95% of the draws",
+            lambda t: _share(t["cells"] - t["atypical"], t["cells"])),
+        row("... earlier than the central 95% (percentile below 2.5)",
+            lambda t: against(t["earlier"], t["null_earlier"], t["cells"], t["p_earlier"])),
+        row("... later than the central 95% (percentile above 97.5)",
+            lambda t: against(t["later"], t["null_later"], t["cells"], t["p_later"])),
+        row("... outside it, either side",
+            lambda t: against(t["atypical"], t["null_atypical"], t["cells"], t["p_atypical"])),
+        row("The paper's value below the 5th percentile of the draws",
+            lambda t: against(t["below_5"], t["null_below_5"], t["cells"])),
+    ]
 
 
 def _one_instance(cells) -> str:
@@ -467,10 +649,30 @@ def render_md(report) -> str:
         "rliable (Agarwal et al., 2021): interquartile mean (IQM) with a stratified-bootstrap 95% interval "
         f"({report['reps']} resamples, percentile method, fixed seeds). First solve run: an unsolved cell counts "
         "as the run budget (100), the paper's rule for PPO averages. Solve rate: mean over seeds or instances. "
-        "Min steps: IQM over the cells that solved. 'Paper inside': whether the paper's first solve run lies in "
-        "the interval.",
+        "Min steps: IQM over the cells that solved.",
+        "",
+        "Two questions, two numbers. *How well does the cell perform?* The IQM and its interval: where the "
+        "first solve run of a typical seed (or instance) lies, and how sure the draws make us of it. The interval "
+        "narrows as draws are added, so one draw, the paper's or any of ours, often falls outside it: it is no test "
+        "of a single draw. *Is the paper's draw typical?* 'Paper percentile': where the paper's first solve run "
+        "falls among the draws, the share of draws that first solve earlier, ties counted half (0: earlier than "
+        "every draw, 100: later than all, the unsolved rule as above). It is typical within the central 95% of the "
+        "draws (2.5 to 97.5); outside, it is marked **earlier** (an easier draw than the central 95%) or "
+        "**later**. With 20 draws or fewer that is the draws' range (a tie with the earliest or latest draw is "
+        "inside), which a random draw leaves as often as the number of draws and their ties allow: the headline counts the atypical cells against the count a "
+        "random draw gives, each draw in turn against the others (leave-one-out), and tests each tail with a "
+        "binomial test (scipy.stats.binomtest, two-sided, the mean leave-one-out rate as the null; the cells' "
+        "own rates differ, which only makes the test conservative). Not Kolmogorov-Smirnov: the percentiles of "
+        "tied draws are discrete and pile up at 50, which it would read as non-uniform for any draw.",
         "",
         *_summary_lines(report),
+        "",
+        "## The paper's draw among the draws",
+        "",
+        "The paper's first solve run against the IQM's interval, as the first version of this report tested it, "
+        "beside the same test of each of our draws, and the paper's percentile among the draws.",
+        "",
+        *table(MEASURES_HEADER, _measures_rows(report)),
         "",
         "## Per cell",
         "",
@@ -507,6 +709,18 @@ def tex_longtable(spec: str, caption: str, header: str, body) -> list[str]:
     ]
 
 
+def _tex_typicality(t: dict, what: str = "cells") -> str:
+    """The headline of one axis for a caption (LaTeX)."""
+    if not t["cells"]:
+        return ""
+    return (
+        f"Outside the central 95\\% in {t['atypical']} of {t['cells']} {what} ({t['earlier']} earlier, {t['later']} "
+        f"later); a random draw: {t['null_atypical']:.1f} ({t['null_earlier']:.1f}, {t['null_later']:.1f}; "
+        f"leave-one-out); binomial test p = {_p(t['p_atypical'])} (earlier {_p(t['p_earlier'])}, later "
+        f"{_p(t['p_later'])})."
+    )
+
+
 def render_tex(report) -> str:
     """The report as three longtables (booktabs, longtable): over seeds, over instances, and the
     probabilities of improvement; the min-steps columns stay in the Markdown."""
@@ -527,18 +741,21 @@ def render_tex(report) -> str:
         seeds.append(head + [short.get(r[5], r[5]), r[6], r[7], r[9]])
         if e["instances"] != "one":
             instances.append(head + [r[10], r[11], r[12], r[14]])
-    header = ["Environment", "Agent", "Paper", "Ours", "n", "IQM [95% CI]", "Solve rate", "Inside"]
+    header = ["Environment", "Agent", "Paper", "Ours", "n", "IQM [95% CI]", "Solve rate", "Paper pct."]
     out = ["% Robustness of the paper's cells (gdir robustness); needs booktabs and longtable.", ""]
     out += longtable(
         "llrrrrrl",
         f"First solve run over seeds (trials 1-{report['seeds']}): IQM with a stratified-bootstrap 95\\% "
-        "interval, mean solve rate; unsolved = 100; inv. = seed-invariant.",
+        "interval, mean solve rate; unsolved = 100; inv. = seed-invariant. Paper pct.: the paper's percentile "
+        "among the draws (ties half); earlier/later: outside their central 95\\%. "
+        + _tex_typicality(report["typicality"]["seeds"], "seed-dependent cells"),
         header,
         seeds,
     )
     out += longtable(
         "llrrrrrl",
-        f"First solve run over {report['instances']} environment instances (trial 0).",
+        f"First solve run over {report['instances']} environment instances (trial 0). "
+        + _tex_typicality(report["typicality"]["instances"]),
         header,
         instances,
     )

@@ -122,12 +122,17 @@ def test_unsolved_counts_as_the_budget_and_gdir_comparison():
     assert gdir["seeds"].value == 1.0 and gdir["seeds"].lo == 1.0  # every GDIR seed solves sooner
 
 
-@pytest.mark.parametrize(("paper", "inside"), [("5", "yes"), ("12", "**no**"), ("-", "**no**")])
-def test_paper_inside_the_interval(paper, inside):
-    rows = [{"trial": k, "first_solve_run_budget": 5} for k in range(0, 6)]
+@pytest.mark.parametrize(
+    ("paper", "column"),
+    [("5", "40"), ("4", "10"), ("3", "**0 earlier**"), ("8", "**100 later**"), ("-", "**100 later**")],
+)
+def test_paper_percentile_among_the_seeds(paper, column):
+    """The paper's mid-rank percentile among the seeds 4, 5, 5, 6, 7 (ties half), marked outside
+    their central 95 % (with 5 draws: outside their range); unsolved ("-") is the budget, 100."""
+    rows = [{"trial": k, "first_solve_run_budget": v} for k, v in enumerate([5, 4, 5, 5, 6, 7])]
     report = rb.robustness_report(frame(rows), {(14, "Go-Explore", "First Solve Run"): paper}, seeds=5, instances=0)
     line = next(ln for ln in rb.render_md(report).splitlines() if ln.startswith("| 14 |"))
-    assert line.split(" | ")[9] == inside
+    assert line.split(" | ")[9] == column
 
 
 # --- the report to the character (a toy grid; pinned by the mutation run, tests/MUTATION.md) --------
