@@ -1,5 +1,6 @@
 """Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``,
-``gdir frame``, ``gdir robustness``, ``gdir beyond``, ``gdir envs`` and ``gdir agents`` (what the registry knows).
+``gdir frame``, ``gdir robustness``, ``gdir beyond``, ``gdir envs`` and ``gdir agents`` (what the registry knows),
+``gdir check-env ID`` (an environment against the contract).
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
@@ -102,18 +103,46 @@ def cmd_envs(args) -> int:
     for f in families:
         inst = f"-{f.instance.letter}S: {f.instance.varies}" if f.instance else "one"
         print(f"{f.name}\t{f.full_pattern}\t{f.kind}\t{inst}\t{f.source}")
+    _warn_broken()
     return 0
 
 
 def cmd_agents(args) -> int:
-    """List the registered agents: family, label, kinds of environment, replay, GDIR twin."""
+    """List the registered agents (the paper's, then the plugins'): family, label, kinds, replay, GDIR twin."""
     from gdir import registry
 
-    print("agent\tfamily\tlabel\tapplies to\treplay\tgdir twin")
+    registry.load_plugins()
+    print("agent\tfamily\tlabel\tapplies to\treplay\tgdir twin\tsource")
     for a in registry.agents():
         twin = a.gdir_twin or ""
-        print(f"{a.name}\t{a.family}\t{a.label}\t{','.join(a.applies_to)}\t{'yes' if a.replay else 'no'}\t{twin}")
+        print(
+            f"{a.name}\t{a.family}\t{a.label}\t{','.join(a.applies_to)}\t{'yes' if a.replay else 'no'}\t{twin}"
+            f"\t{a.source}"
+        )
+    _warn_broken()
     return 0
+
+
+def _warn_broken() -> None:
+    """One line on stderr per plugin that failed to load (the listing shows every other one)."""
+    from gdir import registry
+
+    for why in registry.broken_plugins().values():
+        print(f"gdir: warning: {why}", file=sys.stderr)
+
+
+def cmd_check_env(args) -> int:
+    """Walk an environment against the contract (gdir/check_env.py): one line per breach."""
+    from gdir import registry
+    from gdir.check_env import main as check_env_main
+
+    if args.states < 1:
+        return _fail(f"--states must be >= 1, got {args.states}")
+    try:
+        registry.lookup_env(args.env)
+    except (registry.EnvIdError, registry.RegistryError) as exc:
+        return _fail(str(exc))
+    return check_env_main(args)
 
 
 def cmd_table(args) -> int:
@@ -300,8 +329,13 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("envs", help="list the environment families (the paper's and the gdir.envs plugins')")
     p.set_defaults(func=cmd_envs)
 
-    p = sub.add_parser("agents", help="list the agents (family, label, kinds, replay, GDIR twin)")
+    p = sub.add_parser("agents", help="list the agents (family, label, kinds, replay, GDIR twin, source)")
     p.set_defaults(func=cmd_agents)
+
+    p = sub.add_parser("check-env", help="walk an environment against the environment contract (one line per breach)")
+    p.add_argument("env", help="an env id, e.g. walled-maze-10 or a plugin's")
+    p.add_argument("--states", type=int, default=10_000, help="states walked breadth first from the start (10000)")
+    p.set_defaults(func=cmd_check_env)
 
     p = sub.add_parser("table", help="render one table from results/")
     p.add_argument("number", type=int)

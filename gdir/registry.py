@@ -12,13 +12,23 @@ next to the code they describe:
 
 A user's package registers more environments through the entry-point group ``gdir.envs``
 (``[project.entry-points."gdir.envs"]`` in its ``pyproject.toml``, value ``"pkg.module:func"``
-or ``"pkg.module"``): the entry point is loaded the first time a lookup meets a name that no
-registered record knows, so listing or running the paper's environments never imports a
-plugin.  Callables in a record (``parse``, ``build``, ...) may be given as ``"module:attr"``
-strings, imported on first use, the way gymnasium's ``EnvSpec.entry_point`` works.
+or ``"pkg.module"``), and more agents through ``gdir.agents``: the entry point is loaded the
+first time a lookup meets a name that no registered record knows, so listing or running the
+paper's environments never imports a plugin.  An entry point is named after what it registers:
+every env family of a ``gdir.envs`` entry point, and every agent of a ``gdir.agents`` one, has a
+name that the entry point's name begins (at a hyphen: ``minigrid`` registers
+``minigrid-doorkey``), so that a lookup loads that plugin and no other.  Callables in a record
+(``parse``, ``build``, ...) may be given as ``"module:attr"`` strings, imported on first use,
+the way gymnasium's ``EnvSpec.entry_point`` works.
 
 A lookup of an unknown name fails with :class:`RegistryError` (an unknown env id with
 :class:`EnvIdError`): one line, the closest valid names, never a default.
+
+Plugins fail one at a time: an entry point that cannot be loaded (its module does not import,
+its registration raises, a record it registers is malformed or misnamed) registers nothing and
+is remembered as broken (:func:`broken_plugins`); every other family and agent stays usable.  A
+lookup of a name that a broken plugin's entry point begins fails with that plugin's error; a
+lookup that finds nothing names the broken plugins in a note after the closest names.
 """
 
 from __future__ import annotations
@@ -34,6 +44,10 @@ from typing import Any
 
 #: Entry-point group of environment plugins.
 ENTRY_POINT_GROUP = "gdir.envs"
+#: Entry-point group of agent plugins.
+AGENT_ENTRY_POINT_GROUP = "gdir.agents"
+#: The entry-point groups the registry loads, with the table whose names each one's entry point begins.
+PLUGIN_GROUPS = (ENTRY_POINT_GROUP, AGENT_ENTRY_POINT_GROUP)
 #: Environment kinds: the cell grammar and the agents' ``applies_to`` use them.
 KINDS = ("discrete", "continuous")
 #: Where the paper's records are declared.  A lookup imports only the module that declares the
@@ -327,7 +341,10 @@ _AGENT_FAMILIES: dict[str, AgentFamily] = {}
 _AGENTS: dict[str, AgentSpec] = {}
 _STATE: dict = {"builtin": False, "plugins": False, "loading": None}
 _IMPORTED: set[str] = set()
+#: Entry points tried so far: their names (``gdir.agents:NAME`` for an agent plugin's).
 _LOADED_PLUGINS: set[str] = set()
+#: The same key -> ``(group, entry point name, the one line that says why it failed to load)``.
+_BROKEN: dict[str, tuple[str, str, str]] = {}
 
 
 def _import(module: str) -> None:
@@ -368,51 +385,93 @@ def _import_agent_module(name: str) -> None:
             _import(module)
 
 
-@lru_cache(maxsize=1)
-def _entry_points() -> tuple:
+@lru_cache(maxsize=len(PLUGIN_GROUPS))
+def _entry_points(group: str = ENTRY_POINT_GROUP) -> tuple:
     from importlib.metadata import entry_points
 
-    return tuple(sorted(entry_points(group=ENTRY_POINT_GROUP), key=lambda ep: ep.name))
+    return tuple(sorted(entry_points(group=group), key=lambda ep: ep.name))
 
 
-def _load_plugin(ep) -> None:
-    if ep.name in _LOADED_PLUGINS:
-        return
-    _LOADED_PLUGINS.add(ep.name)
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if isinstance(exc, RegistryError) else f"{type(exc).__name__}: {text[0] if text else ''}".rstrip()
+
+
+def _load_plugin(ep) -> bool:
+    """Load one entry point (once); False when it is broken (:func:`broken_plugins` says why).
+
+    A plugin that fails registers nothing: the records it registered before failing are removed.
+    """
+    group = getattr(ep, "group", None) or ENTRY_POINT_GROUP
+    key = ep.name if group == ENTRY_POINT_GROUP else f"{group}:{ep.name}"
+    if key in _LOADED_PLUGINS:
+        return key not in _BROKEN
+    _LOADED_PLUGINS.add(key)
+    tables = (_ENVS, _AGENT_FAMILIES, _AGENTS)
+    had = [set(t) for t in tables]
     before, _STATE["loading"] = _STATE["loading"], f"plugin {ep.name} ({ep.value})"
     try:
         obj = ep.load()
         if callable(obj):
             obj()
-    except RegistryError:
-        raise
+        own = _ENVS if group == ENTRY_POINT_GROUP else _AGENTS
+        what = "env family" if group == ENTRY_POINT_GROUP else "agent"
+        for name in sorted(set(own) - had[tables.index(own)]):
+            if not _prefixes(name, ep.name):
+                raise RegistryError(
+                    f"it registers {what} {name!r}, whose name does not begin with the entry point's name "
+                    f"{ep.name!r}: name the entry point after the {what} (or the prefix its names share)"
+                )
     except Exception as exc:
-        raise RegistryError(
-            f"entry point {ep.name!r} = {ep.value!r} of group {ENTRY_POINT_GROUP!r} failed to load: "
-            f"{type(exc).__name__}: {exc}"
-        ) from exc
+        for table, names in zip(tables, had):
+            for name in set(table) - names:
+                del table[name]
+        _clear_caches()
+        why = f"plugin {ep.name!r} = {ep.value!r} (group {group}) failed to load: {_one_line(exc)}"
+        _BROKEN[key] = (group, ep.name, why)
+        return False
     finally:
         _STATE["loading"] = before
+    return True
 
 
-def _load_plugins_for(env_id: str) -> None:
-    """Load the entry points whose name begins ``env_id`` (a plugin names its entry point after
-    its family, or after the prefix its families share)."""
-    for ep in _entry_points():
-        if _prefixes(env_id, ep.name):
+def broken_plugins() -> dict[str, str]:
+    """``{entry point name: why it failed to load}`` of the plugins tried so far that are broken."""
+    return {name: why for _, name, why in sorted(_BROKEN.values())}
+
+
+def _broken_for(name: str, group: str) -> str | None:
+    """The error of a broken entry point of ``group`` whose name begins ``name``, if any."""
+    for g, ep_name, why in sorted(_BROKEN.values()):
+        if g == group and _prefixes(name, ep_name):
+            return why
+    return None
+
+
+def _broken_note() -> str:
+    """`` (note: plugin 'x' ... failed to load: ...)`` naming every broken plugin, or ``""``."""
+    if not _BROKEN:
+        return ""
+    return " (note: " + "; ".join(why for *_, why in sorted(_BROKEN.values())) + ")"
+
+
+def _load_plugins_for(name: str, group: str = ENTRY_POINT_GROUP) -> None:
+    """Load the entry points of ``group`` whose name begins ``name`` (a plugin names its entry
+    point after its family or agent, or after the prefix their names share)."""
+    for ep in _entry_points(group):
+        if _prefixes(name, ep.name):
             _load_plugin(ep)
 
 
 def load_plugins() -> list[str]:
-    """Load every entry point of ``gdir.envs`` once (idempotent); their names.
+    """Load every entry point of ``gdir.envs`` and ``gdir.agents`` once (idempotent); the names
+    of those that loaded (:func:`broken_plugins`: the others, and why).
 
     An entry point's value is a callable (called with no arguments) or a module (imported);
     either registers its records through :func:`register_env` and the like.
     """
     _STATE["plugins"] = True
-    for ep in _entry_points():
-        _load_plugin(ep)
-    return [ep.name for ep in _entry_points()]
+    return [ep.name for group in PLUGIN_GROUPS for ep in _entry_points(group) if _load_plugin(ep)]
 
 
 def _source() -> str:
@@ -432,10 +491,29 @@ def _add(table: dict, record, what: str):
 
 
 def register_env(family: EnvFamily) -> EnvFamily:
-    """Register an environment family (its name must be new; registering it again is a no-op)."""
+    """Register an environment family (its name must be new; registering it again is a no-op).
+
+    Each of its ``modules`` and ``instance_modules`` must name a module that can be imported (a
+    plugin's are checked here, without importing them: one line naming the path that is not).
+    """
     if not isinstance(family, EnvFamily):
         raise RegistryError(f"register_env takes an EnvFamily, not {type(family).__name__}")
+    if _source() != "builtin":
+        for path in (*family.modules, *family.instance_modules):
+            _check_module(family.name, path)
     return _add(_ENVS, family, "env family")
+
+
+def _check_module(owner: str, path) -> None:
+    """:class:`RegistryError` unless ``path`` (``pkg/mod.py`` or ``pkg.mod``) names an importable module."""
+    if not isinstance(path, str) or not path:
+        raise RegistryError(f"env family {owner!r}: modules must be module paths or dotted names, got {path!r}")
+    try:
+        source_file(module_path(path))
+    except RegistryError as exc:
+        raise RegistryError(f"env family {owner!r}: {exc}") from None
+    except (ImportError, ValueError) as exc:
+        raise RegistryError(f"env family {owner!r}: module {path!r} is not importable ({_one_line(exc)})") from None
 
 
 def register_agent_family(family: AgentFamily) -> AgentFamily:
@@ -468,9 +546,11 @@ def _clear_caches() -> None:
 
 
 def reload_plugins() -> None:
-    """Forget the entry points read so far (a test that installs a plugin at run time)."""
+    """Forget the entry points read so far, and which failed (a test that installs a plugin at run time)."""
     _entry_points.cache_clear()
     _STATE["plugins"] = False
+    _LOADED_PLUGINS.difference_update(_BROKEN)  # a broken plugin is tried again
+    _BROKEN.clear()
 
 
 def _valid(name: str, names: Iterable[str], what: str = "valid") -> str:
@@ -503,7 +583,12 @@ def env_family(name: str) -> EnvFamily:
     if name not in _ENVS:
         load_plugins()
     if name not in _ENVS:
-        raise RegistryError(f"unknown env family {name!r}; " + _valid(name, [f.name for f in env_families()]))
+        broken = _broken_for(name, ENTRY_POINT_GROUP)
+        if broken is not None:
+            raise RegistryError(f"env family {name!r}: {broken}")
+        raise RegistryError(
+            f"unknown env family {name!r}; " + _valid(name, [f.name for f in env_families()]) + _broken_note()
+        )
     return _ENVS[name]
 
 
@@ -571,6 +656,9 @@ def _resolve_env(env_id: str) -> tuple[EnvFamily, tuple, int]:
         load_plugins()
         found = _split(env_id)
     if found is None:
+        broken = _broken_for(env_id, ENTRY_POINT_GROUP)
+        if broken is not None:
+            raise EnvIdError(f"env {env_id!r}: {broken}")
         raise EnvIdError(_unknown_env(env_id))
     return found
 
@@ -583,7 +671,7 @@ def _unknown_env(env_id: str) -> str:
     suffixes = ", ".join(f"-{f.instance.letter}S ({f.name})" for f in fams if f.instance)
     return (
         f"unknown env {env_id!r}; {hint}valid: {', '.join(f.full_pattern for f in fams)} "
-        f"(N, G, K integers without leading zeros; instance suffixes {suffixes}, S >= 2)"
+        f"(N, G, K integers without leading zeros; instance suffixes {suffixes}, S >= 2){_broken_note()}"
     )
 
 
@@ -605,7 +693,9 @@ def agent_family(name: str) -> AgentFamily:
     if name not in _AGENT_FAMILIES:
         load_plugins()
     if name not in _AGENT_FAMILIES:
-        raise RegistryError(f"unknown agent family {name!r}; " + _valid(name, [f.name for f in agent_families()]))
+        raise RegistryError(
+            f"unknown agent family {name!r}; " + _valid(name, [f.name for f in agent_families()]) + _broken_note()
+        )
     return _AGENT_FAMILIES[name]
 
 
@@ -635,19 +725,27 @@ def _find_agent(name: str):
 
 @lru_cache(maxsize=1024)
 def _resolve_agent(name: str) -> tuple[AgentSpec, tuple]:
-    """The builtin module that declares the name first, then every plugin."""
+    """The builtin module that declares the name first, then the agent plugins named so, then
+    every plugin."""
     _import_agent_module(name)
     found = _find_agent(name)
+    if found is None:
+        _load_plugins_for(name, AGENT_ENTRY_POINT_GROUP)
+        found = _find_agent(name)
     if found is None:
         load_plugins()
         found = _find_agent(name)
     if found is not None:
         return found
+    broken = _broken_for(name, AGENT_ENTRY_POINT_GROUP)
+    if broken is not None:
+        raise RegistryError(f"agent {name!r}: {broken}")
     _load_builtin()
     raise RegistryError(
         f"unknown agent {name!r}; "
         + _valid(name, [a.name for a in agents()])
         + " (R a positive integer without leading zeros)" * any(a.pattern for a in agents())
+        + _broken_note()
     )
 
 

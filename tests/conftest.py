@@ -10,6 +10,9 @@
   else ``<repository root>/../shared/reference``.
 - :func:`committed_frame` is ``gdir.frame.load_frame`` of the committed ``results/``, built once per
   test run (4 CPU-seconds) and shared by the pytest-xdist workers through the run's temporary folder.
+- :func:`plugin_env` installs plugins of ``tests/contract_pkg`` for a second process: a
+  distribution record per plugin (``*.dist-info/entry_points.txt``, as pip writes it) in a folder
+  put on ``PYTHONPATH`` with the packages.
 """
 
 from __future__ import annotations
@@ -164,3 +167,28 @@ def committed_frame(tmp_path_factory):
         tmp.write_bytes(pickle.dumps(frame))
         tmp.rename(cache)
         return frame
+
+
+#: The plugin packages of tests/contract_pkg: name -> (entry-point group, entry point value).
+CONTRACT_PLUGINS = {
+    "keydoor": ("gdir.envs", "keydoor_env:register"),
+    "breach": ("gdir.envs", "breach_envs:register"),
+    "broken": ("gdir.envs", "broken_env:register"),
+    "wrongpath": ("gdir.envs", "wrongpath_env:register"),
+    "greedy": ("gdir.agents", "greedy_agent:register"),
+}
+CONTRACT_PKG = REPO / "tests" / "contract_pkg"
+
+
+def plugin_env(site: Path, *names: str) -> dict[str, str]:
+    """This checkout's environment (:func:`checkout_env`) with the plugins ``names`` of
+    :data:`CONTRACT_PLUGINS` installed: one distribution record each, written into ``site``."""
+    for name in names:
+        group, value = CONTRACT_PLUGINS[name]
+        info = site / f"gdir_test_{name}-0.1.dist-info"
+        info.mkdir(parents=True, exist_ok=True)
+        (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: gdir-test-{name}\nVersion: 0.1\n")
+        (info / "entry_points.txt").write_text(f"[{group}]\n{name} = {value}\n")
+    env = checkout_env()
+    env["PYTHONPATH"] = os.pathsep.join([env["PYTHONPATH"], str(CONTRACT_PKG), str(site)])
+    return env
