@@ -368,6 +368,8 @@ def compute(cell, fidelity) -> dict:
 
 
 _PREPARED: set[str] = set()
+_REPOSITORY: dict = {}
+"""The checkout's commit and state, read once by :func:`prepare` (gdir.provenance.repository)."""
 
 
 def prepare(every_module: bool = False) -> None:
@@ -377,6 +379,9 @@ def prepare(every_module: bool = False) -> None:
     if "base" not in _PREPARED:
         _metadata_index()
         sources.watch_plugins()
+        from gdir.provenance import repository
+
+        _REPOSITORY.update(repository())
         _PREPARED.add("base")
     if every_module and "modules" not in _PREPARED:
         sources.prewarm()
@@ -462,7 +467,7 @@ def _child(cell_id: str, runs: int, fidelity_name: str) -> dict:
     key = make_key(ran, cell_part(cell, doc["fidelity"]))
     from gdir.provenance import provenance
 
-    prov = provenance(wall, cpu, key)
+    prov = provenance(wall, cpu, key, _REPOSITORY or None)
     prov.update(doc.pop("_timing", {}))
     prov["key"] = key
     prov["code_hash"] = digest(key)

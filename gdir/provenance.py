@@ -19,7 +19,7 @@ def _git(*args: str) -> str | None:
             cwd=Path(gdir.__file__).resolve().parent,
             capture_output=True,
             text=True,
-            timeout=5,
+            timeout=30,
         )
     except (OSError, subprocess.SubprocessError):
         return None
@@ -56,7 +56,15 @@ def _machine() -> dict:
     return machine
 
 
-def provenance(wall_seconds: float, cpu_seconds: float, key: dict | None = None) -> dict:
+def repository() -> dict:
+    """The checkout's commit, and whether its code (``gdir/``) differs from it: asked once per
+    process that computes many cells (``git status`` over a tree of thousands of results costs
+    half a second of I/O; gdir.key.prepare passes it on to every cell's process)."""
+    status = _git("status", "--porcelain", "--untracked-files=no", "--", ".")
+    return {"git_commit": _git("rev-parse", "HEAD"), "git_dirty": bool(status) if status is not None else None}
+
+
+def provenance(wall_seconds: float, cpu_seconds: float, key: dict | None = None, repo: dict | None = None) -> dict:
     """The provenance block: gdir, git, Python, the third-party versions of the key (every
     distribution the cell's code imports, minigrid included; else the usual few), the machine."""
     versions = {"python": platform.python_version()}
@@ -67,11 +75,11 @@ def provenance(wall_seconds: float, cpu_seconds: float, key: dict | None = None)
             mod = sys.modules.get(name)
             if mod is not None:
                 versions[name] = getattr(mod, "__version__", "?")
-    status = _git("status", "--porcelain", "--", ".")
+    repo = repo if repo is not None else repository()
     return {
         "gdir_version": gdir.__version__,
-        "git_commit": _git("rev-parse", "HEAD"),
-        "git_dirty": bool(status) if status is not None else None,
+        "git_commit": repo["git_commit"],
+        "git_dirty": repo["git_dirty"],
         "versions": versions,
         "platform": platform.platform(),
         "machine": _machine(),
