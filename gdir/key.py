@@ -110,8 +110,8 @@ def normalized(data: bytes) -> bytes:
             text = _slice(lines, tok.start, end)
             tok = tokenize.TokenInfo(tokenize.STRING, text, tok.start, end, tok.line)
             i = j
-        if skipping is not None:  # inside a string statement: up to its NEWLINE
-            if tok.type == tokenize.NEWLINE:
+        if skipping is not None:  # inside a string statement: up to its NEWLINE (or a `;`)
+            if tok.type == tokenize.NEWLINE or (tok.type == tokenize.OP and tok.string == ";"):
                 skipping = None
             continue
         if tok.type == tokenize.STRING and tok.start in drop:

@@ -68,6 +68,12 @@ def test_a_code_edit_changes_the_hash(edit):
     assert key.source_hash(SOURCE.replace(*edit)) != key.source_hash(SOURCE)
 
 
+def test_a_statement_after_a_string_statement_on_its_line_counts():
+    src = b'def f():\n    "doc"; return 1\n'
+    assert key.source_hash(src) != key.source_hash(src.replace(b"return 1", b"return 2"))
+    assert key.source_hash(src) == key.source_hash(src.replace(b'"doc"', b'"other words"'))
+
+
 def test_an_appended_statement_changes_the_hash_and_a_comment_does_not():
     assert key.source_hash(SOURCE + b"Z = 1\n") != key.source_hash(SOURCE)
     assert key.source_hash(SOURCE + b"# Z = 1\n") == key.source_hash(SOURCE)
