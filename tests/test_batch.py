@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 from conftest import REPO, checkout_env, require, run_gdir
 
+from gdir import key
 from gdir.cli import main
 
 COMPARED = ("schema", "cell", "fidelity", "summary", "runs_detail")
@@ -66,17 +67,18 @@ def test_computes_each_cell_once_and_skips_current_results(tmp_path):
     assert (tmp_path / "done").read_text() == "".join(f"{c}\n" for c in FAST)
     assert "3 computed, 0 present, 0 failed" in out.stderr
 
-    # Present with the current code hash: skipped.  Stale (another code hash) or broken: computed.
+    # Present with its key current: skipped.  Stale (a module it records changed) or broken: computed.
     stale = root / f"{FAST[1]}.json"
     doc = json.loads(stale.read_text())
-    doc["provenance"]["code_hash"] = "0" * 16
+    doc["provenance"]["key"]["modules"]["gdir/envs/hanoi.py"] = "0" * 16
+    doc["provenance"]["code_hash"] = key.digest(doc["provenance"]["key"])
     stale.write_text(json.dumps(doc))
     (root / f"{FAST[2]}.json").write_text('{"schema": 1, "cell": ')
     again = run_gdir("run-many", *FAST, "--results", str(root), cwd=tmp_path)
     assert again.returncode == 0, again.stderr
     assert _statuses(again.stdout) == {FAST[0]: ["present"], FAST[1]: ["computed"], FAST[2]: ["computed"]}
     reasons = {json.loads(line)["cell"]: json.loads(line).get("reason") for line in again.stdout.splitlines()}
-    assert reasons[FAST[1]].startswith("code hash 0000000000000000")
+    assert reasons[FAST[1]] == "module gdir/envs/hanoi.py changed"
     assert reasons[FAST[2]].startswith("unreadable")
     assert all(_same_as_committed(root, c) for c in FAST)
 
@@ -181,6 +183,7 @@ def killed(cell, fidelity):
     return real(cell, fidelity)
 
 compute.compute = killed
+from gdir import key
 from gdir.cli import main
 sys.exit(main())
 """
@@ -215,6 +218,7 @@ def planted(cell, fidelity):
     return real(cell, fidelity)
 
 key.compute = planted
+from gdir import key
 from gdir.cli import main
 sys.exit(main())
 """

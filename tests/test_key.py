@@ -201,6 +201,13 @@ def test_the_code_hash_is_the_digest_of_the_key(maze_doc, tmp_path):
     assert key.stale_reason(path, parse_cell(MAZE, runs=3), PAPER) == "its code_hash is not the digest of its key"
 
 
+#: Modules a key records that may import an exempt module, and why that cannot change a result.
+EXEMPT_IMPORTS = {
+    "gdir/__init__.py": "installs the recording hook (gdir.sources) before anything else is imported",
+    "gdir/registry.py": "a plugin's registration asks gdir.sources.source_file whether its modules path exists",
+}
+
+
 def test_the_exempt_modules_route_or_describe_only(maze_doc):
     """Every exempt module is loaded by a compute process, and no module a key records imports one
     (gdir/__init__.py aside: it installs the recording hook)."""
@@ -208,7 +215,7 @@ def test_the_exempt_modules_route_or_describe_only(maze_doc):
     assert set(key.EXEMPT) <= loaded
     exempt_names = {sources.module_name(rel) for rel in key.EXEMPT}
     for rel in maze_doc["provenance"]["key"]["modules"]:
-        if rel == "gdir/__init__.py":
+        if rel in EXEMPT_IMPORTS:
             continue
         tree = ast.parse((REPO / rel).read_bytes())
         names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
