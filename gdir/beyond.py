@@ -23,6 +23,14 @@ from gdir import experiments as ex
 from gdir import registry
 from gdir.robustness import Estimate, _est, _fmt, _poi, poi_seeds, robustness_report, tex_longtable
 
+#: The valid-move rule, stated in the report: what a step is differs from the environments' own packages.
+VALID_MOVES = (
+    "Valid moves: in a discrete environment an action that leaves the state unchanged (walking into a wall, "
+    "picking up or toggling nothing) is not a valid move, as in the paper's mazes: the agents are never offered "
+    "it and it costs no step, whereas MiniGrid and FrozenLake themselves spend a time step on such a bump. In a "
+    "continuous environment every action is valid."
+)
+
 
 class BeyondError(ValueError):
     """The beyond grid is incomplete under a results folder (the message names what is missing)."""
@@ -254,6 +262,8 @@ def render_md(report) -> str:
         "the run budget; '-' at trial 0: unsolved. Solve rate: mean over seeds or instances. Min steps: trial 0's "
         "against the breadth-first optimum of the environment (none for an environment that is not a graph); IQM "
         "over the cells that solved." + _capped_note(report),
+        "",
+        VALID_MOVES,
         "",
     ]
     if not report["envs"]:

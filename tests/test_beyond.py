@@ -151,6 +151,56 @@ def test_rendering_twice_gives_identical_bytes(results, tmp_path):
     assert outs[0] == outs[1] and sorted(outs[0]) == ["b.md", "b.pdf", "b.png", "b.tex"]
 
 
+def test_the_report_states_the_valid_move_rule(report):
+    md = beyond.render_md(report)
+    assert beyond.VALID_MOVES in md and "is not a valid move" in beyond.VALID_MOVES
+    assert md.index(beyond.VALID_MOVES) < md.index("## ")  # before the first environment
+
+
+def _with_envs(report, n: int) -> dict:
+    """``report`` with ``n`` environments: its own, then copies of its first under other Walled Maze sizes."""
+    import dataclasses
+
+    envs = [*report["envs"], *({**report["envs"][0], "env": f"walled-maze-{31 + k}"} for k in range(n))][:n]
+    cells = []
+    for info in envs:
+        source = info["env"] if info in report["envs"] else report["envs"][0]["env"]
+        cells += [{**c, "env": info["env"]} for c in report["cells"] if c["env"] == source]
+    first = next(c for c in cells if isinstance(c["seeds"], dict))  # an interval above the run budget
+    stats = first["seeds"]
+    first["seeds"] = {**stats, "first_solve": dataclasses.replace(stats["first_solve"], hi=170.0)}
+    return {**report, "envs": envs, "cells": cells}
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5])
+def test_the_figure_fits_any_number_of_environments(report, n):
+    """Title, panel titles and legend inside the figure; every interval inside its panel's range."""
+    from gdir.figures.beyond import beyond_figure
+
+    variant = _with_envs(report, n)
+    fig = beyond_figure(variant)
+    fig.draw_without_rendering()
+    width, height = fig.bbox.width, fig.bbox.height
+
+    def inside(artist, what):
+        box = artist.get_window_extent()
+        assert box.x0 >= 0 and box.x1 <= width and box.y0 >= 0 and box.y1 <= height, (what, box, width)
+
+    inside(fig._suptitle, "title")
+    assert len(fig.legends) == 1
+    inside(fig.legends[0], "legend")
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(axes) == n
+    for ax, info in zip(axes, variant["envs"], strict=True):
+        inside(ax.title, f"title of {info['env']}")
+        lo, hi = ax.get_ylim()
+        for e in variant["cells"]:
+            for key in ("seeds", "instances"):
+                if e["env"] == info["env"] and isinstance(e[key], dict):
+                    est = e[key]["first_solve"]
+                    assert lo <= est.lo and est.hi <= hi, (info["env"], e["agent"], key, est, (lo, hi))
+
+
 def test_the_figure_draws_the_reports_intervals(report):
     from gdir.figures.beyond import beyond_figure
     from gdir.figures.plots import agent_colour, agent_label

@@ -7,6 +7,10 @@ numbers.  The twin without GDIR of a GDIR agent has a hollow marker of the same 
 registry gives twins one colour), next to it in the registry's row order; labels are the
 registry's.  Not one of the ``python -m gdir.figures``
 figures: it needs the config's env ids, and its code record is the beyond rule's.
+
+The figure fits whatever the number of environments: the title wraps to the figure's width, the
+legend takes as many columns as fit in it, and every panel's vertical range holds every interval
+drawn (``tests/test_beyond.py`` checks the drawn Figure).
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ from matplotlib.lines import Line2D
 
 from gdir import registry
 from gdir.beyond import _capped
-from gdir.figures.plots import _grid, _legend_below, _plain_log, agent_colour, agent_label, env_label
+from gdir.figures.plots import _grid, _plain_log, agent_colour, agent_label, env_label
 
 #: (report key, x offset, marker) of the two variations.
 AXES = (("seeds", -0.15, "o"), ("instances", 0.15, "s"))
@@ -30,7 +34,9 @@ def _row_label(entry) -> str:
 def beyond_figure(report: dict) -> Figure:
     """First solve run IQM [95 % CI] per agent row, over seeds and over instances, per environment."""
     infos = report["envs"]
-    budget = max([float(e["ours"]) for e in report["cells"]] + [1.0])
+    drawn = [e[key]["first_solve"] for e in report["cells"] for key, _, _ in AXES if isinstance(e[key], dict)]
+    top = max([float(e["ours"]) for e in report["cells"]] + [s.hi for s in drawn] + [1.0])
+    bottom = min([0.8] + [s.lo / 1.25 for s in drawn if s.lo > 0])
     fig, axes = _grid(max(len(infos), 1), min(max(len(infos), 1), 2), size=(6.4, 3.4))
     if not infos:
         axes[0].text(
@@ -69,7 +75,7 @@ def beyond_figure(report: dict) -> Figure:
             range(len(entries)), [_row_label(e) for e in entries], rotation=45, ha="right", fontsize="x-small"
         )
         _plain_log(ax)
-        ax.set_ylim(0.8, budget * 1.3)
+        ax.set_ylim(bottom, top * 1.3)
         ax.set_ylabel("first solve run (IQM)")
         capped = _capped(info, report)  # config beyond_limits
         ax.set_title(env_label(info["env"]) + (f" ({capped})" if capped else ""), fontsize="medium")
@@ -82,7 +88,19 @@ def beyond_figure(report: dict) -> Figure:
     ]
     fig.suptitle(
         f"Beyond the paper: first solve run over {report['seeds']} seeds and {report['instances']} "
-        "instances (unsolved = the run budget)" + ("; fewer where a panel says" if capped_any else "")
+        "instances (unsolved = the run budget)" + ("; fewer where a panel says" if capped_any else ""),
+        wrap=True,
     )
-    _legend_below(fig, handles, ncol=3)
+    _legend_fitting(fig, handles)
     return fig
+
+
+def _legend_fitting(fig: Figure, handles) -> None:
+    """The legend below the panels, in as many columns (at most one per entry) as fit in the figure's width."""
+    for ncol in range(len(handles), 0, -1):
+        legend = fig.legend(handles=handles, loc="outside lower center", ncol=ncol, fontsize="small", frameon=False)
+        fig.draw_without_rendering()
+        box = legend.get_window_extent()
+        if ncol == 1 or (box.x0 >= 0 and box.x1 <= fig.bbox.width):
+            return
+        legend.remove()
