@@ -192,3 +192,21 @@ def plugin_env(site: Path, *names: str) -> dict[str, str]:
     env = checkout_env()
     env["PYTHONPATH"] = os.pathsep.join([env["PYTHONPATH"], str(CONTRACT_PKG), str(site)])
     return env
+
+
+def readme_example(tmp_path, first_line: str):
+    """The README's Python block that begins with ``first_line``, as the module it names, imported."""
+    import importlib
+    import re
+
+    text = (REPO / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    (block,) = [b for b in blocks if b.startswith(first_line)]
+    path = first_line.removeprefix("# ").split(" ")[0]
+    (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+    (tmp_path / path).write_text(block)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        return importlib.import_module(path.removesuffix(".py").replace("/", "."))
+    finally:
+        sys.path.remove(str(tmp_path))

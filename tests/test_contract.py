@@ -19,7 +19,7 @@ import pickle
 import sys
 
 import pytest
-from conftest import CONTRACT_PKG, plugin_env, run_gdir
+from conftest import CONTRACT_PKG, plugin_env, readme_example, run_gdir
 
 from gdir import registry
 from gdir.check_env import check_env
@@ -248,3 +248,19 @@ def test_every_shipped_environment_passes_check_env(env_id):
     breaches, walked = check_env(env_id, SHIPPED_STATES)
     assert breaches == []
     assert walked >= min(SHIPPED_STATES, 12)
+
+
+# --- the README's example --------------------------------------------------------------------------
+
+
+def test_the_readme_example_passes_check_env(tmp_path):
+    module = readme_example(tmp_path, "# my_envs/corridor.py")
+    sys.path.insert(0, str(tmp_path))
+    try:
+        module.register()
+        assert check_env("corridor-10") == ([], 10)
+    finally:
+        sys.path.remove(str(tmp_path))
+        registry.unregister_env("corridor")
+        for name in [m for m in sys.modules if m == "my_envs" or m.startswith("my_envs.")]:
+            del sys.modules[name]

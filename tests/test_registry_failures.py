@@ -14,7 +14,7 @@ import sys
 from importlib.metadata import EntryPoint
 
 import pytest
-from conftest import CONTRACT_PKG, plugin_env, run_gdir
+from conftest import CONTRACT_PKG, plugin_env, readme_example, run_gdir
 
 from gdir import registry, sources
 
@@ -168,3 +168,23 @@ def test_reload_plugins_tries_a_broken_plugin_again(contract_pkg):
     importlib.import_module("keydoor_env")
     assert registry._load_plugin(EntryPoint("keydoor", "keydoor_env:register", registry.ENTRY_POINT_GROUP))
     assert registry.lookup_env("keydoor-12")[0].name == "keydoor"
+
+
+def test_the_readme_agent_computes_a_cell(contract_pkg, tmp_path):
+    from gdir.compute import compute_cell
+    from gdir.experiments import parse_cell
+
+    module = readme_example(tmp_path, "# my_agents/greedy.py")
+    sys.path.insert(0, str(tmp_path))
+    try:
+        module.register()
+        readme = compute_cell(parse_cell("walled-maze-10/greedy-gdir/no-replay/trial-0"))
+    finally:
+        sys.path.remove(str(tmp_path))
+        for name in [m for m in sys.modules if m == "my_agents" or m.startswith("my_agents.")]:
+            del sys.modules[name]
+    registry.unregister_agent("greedy-gdir")
+    registry._AGENT_FAMILIES.pop("greedy")
+    assert registry._load_plugin(EntryPoint("greedy", "greedy_agent:register", registry.AGENT_ENTRY_POINT_GROUP))
+    tested = compute_cell(parse_cell("walled-maze-10/greedy-gdir/no-replay/trial-0"))
+    assert readme["runs_detail"] == tested["runs_detail"]  # the README's agent is the tested one
