@@ -6,7 +6,7 @@ through the entry-point group ``gdir.agents`` (``greedy = "greedy_agent:register
 :class:`~gdir.registry.AgentFamily` and one :class:`~gdir.registry.AgentSpec`.
 """
 
-from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
+from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
 
 class GreedyAgent:
@@ -34,7 +34,7 @@ def make(cell, fidelity) -> GreedyAgent:
 
 def register() -> None:
     register_agent_family(
-        AgentFamily(name="greedy", label="Greedy", modules=("greedy_agent/__init__.py",), common=ALGORITHM4_MODULES)
+        AgentFamily(name="greedy", label="Greedy")
     )
     register_agent(
         AgentSpec(
