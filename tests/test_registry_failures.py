@@ -16,7 +16,7 @@ from importlib.metadata import EntryPoint
 import pytest
 from conftest import CONTRACT_PKG, plugin_env, readme_example, run_gdir
 
-from gdir import registry, sources
+from gdir import registry
 
 BROKEN = "plugin 'broken' = 'broken_env:register' (group gdir.envs) failed to load: ModuleNotFoundError: No module named 'a_module_that_is_not_installed'"
 WRONG_PATH = "env family 'wrongpath': module 'wrongpath_env.envs' (of 'wrongpath_env/envs.py') is not importable"
@@ -87,11 +87,6 @@ def test_gdir_agents_lists_a_plugin_agent(env, tmp_path):
     assert rows["random"][-1] == "builtin"
 
 
-@pytest.mark.xfail(
-    "gdir.agents" not in getattr(sources, "PLUGIN_GROUPS", ()),
-    reason="gdir/sources.py records the modules of gdir.envs plugins only (the observed key records every group)",
-    strict=True,
-)
 def test_a_plugin_agent_runs_a_cell_through_gdir_run(env, tmp_path):
     out = run_gdir("run", "keydoor-12/greedy-gdir/no-replay/trial-0", cwd=tmp_path, env=env)
     assert out.returncode == 0, out.stderr
