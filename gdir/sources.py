@@ -258,9 +258,10 @@ def _is_package(module) -> bool:
 def ours_loaded() -> dict[str, str]:
     """Module name -> import path of every module of ours now in ``sys.modules``."""
     out = {}
+    main = sys.modules.get("__main__")
     for name, module in list(sys.modules.items()):
-        if name == "__main__" or module is None:
-            continue
+        if name.startswith("__") or module is None or module is main:
+            continue  # the script itself, under its aliases (__main__, multiprocessing's __mp_main__)
         if is_ours(name, _origin(module)) or name.split(".")[0] in _packages:
             out[name] = import_path(name, _is_package(module))
     return out

@@ -161,7 +161,7 @@ print(json.dumps([before, after, sorted(registry.sources())]))
     before, after, names = json.loads(out.stdout)
     assert before == after
     assert {"minigrid-doorkey", "frozenlake", "acrobot"} <= set(names)
-    assert not any("gym_graph" in m or "minigrid" in m for _, mods in after.values() for m in mods)
+    assert not any("gym_graph" in m or "minigrid" in m for k in after.values() for m in k["modules"])
 
 
 # --- the adapter against deep copies of the real environment --------------------------------------

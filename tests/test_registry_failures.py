@@ -19,7 +19,7 @@ from conftest import CONTRACT_PKG, plugin_env, readme_example, run_gdir
 from gdir import registry
 
 BROKEN = "plugin 'broken' = 'broken_env:register' (group gdir.envs) failed to load: ModuleNotFoundError: No module named 'a_module_that_is_not_installed'"
-WRONG_PATH = "env family 'wrongpath': module 'wrongpath_env.envs' (of 'wrongpath_env/envs.py') is not importable"
+WRONG_PATH = "env family 'wrongpath': module 'wrongpath_env/envs.py' is not importable (no such module on sys.path)"
 
 
 @pytest.fixture(scope="module")
