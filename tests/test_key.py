@@ -462,3 +462,71 @@ def test_a_ppo_set_is_the_same_under_any_kernel_set_the_environment_asks_for(tmp
         assert out.returncode == 0, out.stderr
         runs[capability] = json.loads((tmp_path / f"{capability}.json").read_text())["runs_detail"]
     assert runs["avx2"] == runs["default"]
+
+
+# --- plugin layouts end to end: cells and a beyond report -------------------------------------------------
+
+
+def _cells_and_beyond(tmp_path: Path, env_id: str, command: list[str], env: dict) -> dict:
+    """Every agent row of the paper on ``env_id`` through ``command`` (a python -m gdir.cli or its
+    stand-in), then ``gdir beyond`` over them; the keys of the results, by cell."""
+    cells = subprocess.run([*command, "cells", "--env", env_id], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert cells.returncode == 0, cells.stderr
+    (tmp_path / "cells.txt").write_text(cells.stdout)
+    many = subprocess.run(
+        [*command, "run-many", "--from", "cells.txt", "--results", "res"], cwd=tmp_path, env=env,
+        capture_output=True, text=True, timeout=600,
+    )
+    assert many.returncode == 0, many.stderr
+    report = subprocess.run(
+        [*command, "beyond", "--env", env_id, "--results", "res", "--seeds", "0", "--instances", "0",
+         "--out-md", "b.md", "--out-tex", "b.tex"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300,
+    )
+    assert report.returncode == 0, report.stderr
+    assert env_id in (tmp_path / "b.md").read_text()
+    return {p.relative_to(tmp_path / "res").as_posix(): json.loads(p.read_text())["provenance"]["key"]["modules"]
+            for p in (tmp_path / "res").rglob("*.json")}
+
+
+@pytest.mark.integration
+def test_a_plugin_in_two_top_level_packages_runs_cells_and_a_beyond_report(tmp_path):
+    site = tmp_path / "site"
+    make_plugin(site, "twopack", "twopack_envs", imports="from twopack_helper.scale import SCALE",
+                gdir="-SCALE * (self.n - 1 - x) / (self.n - 1)",
+                extra={"twopack_helper/__init__.py": "", "twopack_helper/scale.py": "SCALE = 1.0\n"})
+    keys = _cells_and_beyond(tmp_path, "twopack-6", [sys.executable, "-m", "gdir.cli"], _env(site))
+    assert len(keys) == 17 and all("twopack_helper/scale.py" in k for k in keys.values())
+
+
+@pytest.mark.integration
+def test_a_plugin_installed_editable_by_setuptools_runs_cells_and_a_beyond_report(tmp_path):
+    """A real ``pip install -e`` (setuptools' editable finder, into a prefix of its own)."""
+    project = tmp_path / "proj"
+    (project / "ed_envs").mkdir(parents=True)
+    (project / "ed_envs" / "__init__.py").write_text("")
+    (project / "ed_envs" / "envs.py").write_text(
+        PLUGIN.format(family="edline", imports="", build="pass", gdir="-(self.n - 1 - x) / (self.n - 1)")
+    )
+    (project / "pyproject.toml").write_text(textwrap.dedent("""
+        [build-system]
+        requires = ["setuptools>=61"]
+        build-backend = "setuptools.build_meta"
+        [project]
+        name = "ed-envs"
+        version = "0.1"
+        [project.entry-points."gdir.envs"]
+        edline = "ed_envs.envs:register"
+        [tool.setuptools]
+        packages = ["ed_envs"]
+    """))
+    prefix = tmp_path / "prefix"
+    pip = subprocess.run(
+        [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation", "--prefix", str(prefix),
+         "-e", str(project)], capture_output=True, text=True, timeout=300,
+    )
+    assert pip.returncode == 0, pip.stderr
+    site_dir = next(prefix.rglob("site-packages"))
+    assert list(site_dir.glob("__editable__*finder.py")), "setuptools wrote no editable finder"
+    shim = f"import site, sys; site.addsitedir({str(site_dir)!r}); from gdir.cli import main; sys.exit(main())"
+    keys = _cells_and_beyond(tmp_path, "edline-5", [sys.executable, "-c", shim], checkout_env())
+    assert len(keys) == 17 and all("ed_envs/envs.py" in k for k in keys.values())
