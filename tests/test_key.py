@@ -430,9 +430,18 @@ def test_sources_edited_while_a_cell_computes_are_read_again(tmp_path):
 # --- PPO: every module in its key, the same runs under any kernel set the environment asks for -----------
 
 
+def _need_sb3() -> None:
+    """Skip without stable-baselines3, without importing it: torch imported in this process would
+    be inherited by the compute process, under this machine's kernels, not the PPO pin."""
+    import importlib.util
+
+    if importlib.util.find_spec("stable_baselines3") is None:
+        pytest.skip("stable-baselines3 is not installed")
+
+
 @pytest.mark.integration
 def test_every_module_a_ppo_set_loads_is_in_its_key(tmp_path):
-    pytest.importorskip("stable_baselines3")
+    _need_sb3()
     doc = _computed(PPO, 1)
     _check_every_module(doc, PPO, 1, tmp_path)
     assert {"torch", "stable-baselines3", "gymnasium", "numpy"} <= set(doc["provenance"]["key"]["distributions"])
@@ -443,7 +452,7 @@ def test_every_module_a_ppo_set_loads_is_in_its_key(tmp_path):
 @pytest.mark.integration
 @pytest.mark.parametrize("cid", ["acrobot/ppo-discrete/no-replay/trial-0", "acrobot/ppo-continuous/no-replay/trial-0"])
 def test_ppo_runs_on_acrobot(tmp_path, cid):
-    pytest.importorskip("stable_baselines3")
+    _need_sb3()
     out = run_gdir("run", cid, "--runs", "1", "--out", str(tmp_path / "a.json"), cwd=tmp_path, timeout=600)
     assert out.returncode == 0, out.stderr
     assert json.loads((tmp_path / "a.json").read_text())["summary"]["runs"] == 1
@@ -451,7 +460,7 @@ def test_ppo_runs_on_acrobot(tmp_path, cid):
 
 @pytest.mark.integration
 def test_a_ppo_set_is_the_same_under_any_kernel_set_the_environment_asks_for(tmp_path):
-    pytest.importorskip("stable_baselines3")
+    _need_sb3()
     runs = {}
     for capability in ("avx2", "default"):
         env = checkout_env({**os.environ, "ATEN_CPU_CAPABILITY": capability})
