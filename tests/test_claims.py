@@ -382,13 +382,62 @@ def test_poi_matches_rliable_and_a_hand_value():
 
 
 def test_render_states_the_rule_counts_and_findings_and_lists_every_claim():
-    text = cl.render(cl.audit(PUB, PUB, PUB, reps=10))
-    head = text.split("## Overview", 1)[0]
+    audits = cl.audit(PUB, PUB, PUB, reps=10)
+    text = cl.render(audits)
+    head = text.split("## Every claim", 1)[0]
     assert "sentences of the abstract" in head and "checkable, all" in head
-    assert head.index("## Findings") < head.index("## How a claim is graded")
+    assert text.index("## Verdict") < text.index("## Every claim") < text.index("## How a claim is graded")
+    pages = cl.pages(audits)
+    evidence = "".join(pages.values())
     for c in cl.claims():
-        assert f"## {c.id}\n" in text and c.quote in text
-    assert "## Sentences not audited as claims" in text
+        part = cl.render_module.part_of(c)
+        assert f"[{c.id}](claims/{part}.md#{c.id.lower()})" in text  # a row of the table, linked
+        assert f"\n## {c.id}\n" in pages[f"{part}.md"] and c.quote in evidence
+    assert "# Claims audit: sentences not audited as claims" in pages["not-checkable.md"]
+
+
+def test_the_verdict_is_ten_sentences_or_fewer_one_per_contribution():
+    from gdir.claims.render import HEADLINE_SECTIONS, verdict_prose
+
+    audits = cl.audit(PUB, PUB, PUB, reps=10)
+    prose = verdict_prose(audits)
+    heads = [a for a in audits if a.claim.section in HEADLINE_SECTIONS]
+    assert len(prose) <= 10 and len(heads) == len(prose) - 3
+    for a, sentence in zip(heads, prose[1:]):
+        assert sentence.startswith(f"[{a.claim.id}](") and f"**{a.published.status}**" in sentence
+        assert "seed" in sentence and "instance" in sentence and "clean fidelity" in sentence
+    text = cl.render(audits)
+    assert text.split("\n## ", 2)[1].startswith("Verdict\n\n" + " ".join(prose))
+
+
+def test_views_that_agree_are_written_once():
+    from gdir.claims.render import _views_lines, grades
+
+    (a,) = cl.audit(PUB, PUB, PUB, reps=10, claims=[cl.by_id("C41")])
+    assert grades(a) == "fails"
+    lines = _views_lines(a)
+    assert (
+        lines[0] == "- **Published, Paper fidelity and Clean fidelity**: fails."
+        and len([x for x in lines if x.startswith("- **")]) == 1
+    )
+
+
+def test_the_committed_report_is_three_layers_and_loses_nothing():
+    """claims.md under 60 KB, opening with the verdict; every claim's evidence on its part's page
+    with its reading, its three views, its seeds and instances; every sentence that is not a claim on
+    the not-checkable page."""
+    md = (REPO / "paper_tables" / "claims.md").read_text()
+    assert len(md.encode()) <= 60_000
+    assert md.split("\n## ", 1)[1].startswith("Verdict\n")
+    folder = REPO / "paper_tables" / "claims"
+    pages = {p.name: p.read_text() for p in folder.glob("*.md")}
+    assert set(pages) == {f"{cl.render_module.part_of(c)}.md" for c in cl.claims()} | {"not-checkable.md"}
+    evidence = "".join(pages.values())
+    assert evidence.count("- **Reading**: ") == len(cl.claims())
+    assert evidence.count("- **Across seeds**: ") == evidence.count("- **Across instances**: ") == len(cl.claims())
+    for e in cl.coverage.entries():
+        if e.status != cl.coverage.CLAIM:
+            assert e.text.replace("|", "\\|") in pages["not-checkable.md"], e.text
 
 
 def test_render_is_deterministic():
@@ -462,12 +511,14 @@ def test_claims_md_is_written_atomically(tmp_path, monkeypatch):
     assert out.read_text() == "previous\n" and [p.name for p in tmp_path.iterdir()] == ["claims.md"]
 
 
-def test_claims_md_is_a_report_page_with_its_anchors():
+def test_claims_pages_are_report_pages_with_their_anchors():
     from gdir.figures.report import markdown_table_html
 
-    page = markdown_table_html((REPO / "paper_tables" / "claims.md").read_text(), "Claims")
+    md = (REPO / "paper_tables" / "claims.md").read_text()
     for c in cl.claims():
-        assert f'<h2 id="{c.id.lower()}">' in page and f'href="#{c.id.lower()}"' in page
+        part = cl.render_module.part_of(c)
+        page = markdown_table_html((REPO / "paper_tables" / "claims" / f"{part}.md").read_text(), "Claims")
+        assert f'<h2 id="{c.id.lower()}">' in page and f"(claims/{part}.md#{c.id.lower()})" in md
     assert "<blockquote>" in page
 
 
@@ -518,7 +569,7 @@ def test_new_environments_gdir_twin_items_carry_rliables_probability_of_improvem
     )
     assert item.detail == f"2 vs 5; {expected}"
     assert part.note == f"rliable over the 1 pairs, pooled where the runs are the same: {expected}"
-    assert expected in cl.render(audits)
+    assert expected in "".join(cl.pages(audits).values())
     # trial 0 alone: no probability of improvement
     v = cl.View(cl.views.beyond_view(recs))
     v.scores = cl.stats.score_tables(cl.views.paper_view(recs), "first_solve_run_budget")
@@ -560,3 +611,37 @@ def test_new_environments_pool_only_pairs_with_the_same_seeds():
         "forced",
         "run 1 is the floor",
     ) and "over 4 seeds (trials 0-3)" in forced.detail
+
+
+# --- the paper annotated (claims.html) -------------------------------------------------------------
+
+
+def test_the_annotated_paper_grades_every_audited_sentence_once():
+    """One span per sentence of sentences.tsv, in order; the audited ones carry their claims'
+    ids and the worst of their grades, the others their reason; nothing is fetched."""
+    import html
+    import re
+
+    audits = cl.audit(PUB, PUB, PUB, reps=10)
+    page = cl.annotate(audits)
+    spans = re.findall(r'<span class="sentence (graded|ungraded)[^"]*"([^>]*)>(.*?)</span> ', page)
+    entries = cl.coverage.entries()
+    assert len(spans) == len(entries)
+    by_id = {a.claim.id: a for a in audits}
+    for (kind, attrs, text), e in zip(spans, entries):
+        assert html.unescape(re.sub(r"</?cite>", "", text)) == e.text
+        if e.status == cl.coverage.CLAIM:
+            ids = re.search(r'data-claim="([^"]+)"', attrs).group(1).split()
+            assert kind == "graded" and ids == [c.id for c in cl.coverage.claims_of(e, cl.claims())]
+            worst = max((by_id[i].published.status for i in ids), key=cl.engine.ORDER.index)
+            assert f'data-grade="{html.escape(worst)}"' in attrs
+        else:
+            assert kind == "ungraded" and f'data-reason="{e.status}"' in attrs
+    assert sum(k == "graded" for k, _, _ in spans) == sum(e.status == cl.coverage.CLAIM for e in entries)
+    assert not re.search(r'(src|href)=["\']?(https?:)?//', page)  # self-contained
+    assert "Table 37" in page and "<cite>Table" in page
+
+
+def test_the_committed_annotated_paper_is_the_rendered_one():
+    page = (REPO / "paper_tables" / "claims.html").read_text()
+    assert page.count('class="sentence graded') == sum(e.status == cl.coverage.CLAIM for e in cl.coverage.entries())

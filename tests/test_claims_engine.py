@@ -171,7 +171,7 @@ def test_lenient_reading_is_never_the_headline():
     assert c.evaluate_lenient(f).status == HOLDS
     audits = cl.audit(f, f, f, reps=10, claims=[c])
     assert audits[0].published.status == FAILS and audits[0].lenient["published"].status == HOLDS
-    assert "**Lenient reading** (no slower): published holds" in cl.render(audits)
+    assert "**Lenient reading** (no slower): published holds" in "".join(cl.pages(audits).values())
 
 
 def test_declaring_an_id_twice_or_a_bad_id_fails():
@@ -189,19 +189,21 @@ def test_ids_are_declared_unique_and_stable_under_insertion():
     """Inserting a claim changes no other claim's id, anchor or section of claims.md."""
     pub = cl.published_frame()
     some = [cl.by_id(i) for i in ("C03", "C04", "C05", "C07")]
-    before = cl.render(cl.audit(pub, pub, pub, reps=10, claims=some))
+    before = cl.pages(cl.audit(pub, pub, pub, reps=10, claims=some))["results_discrete.md"]
     reg = Registry()
     for c in some:
         reg.add(c)
     new = synthetic_claim(ALL, reg, "C950", section="5.1 Discrete state environments")
-    after = cl.render(cl.audit(pub, pub, pub, reps=10, claims=reg.ordered()))
+    audits = cl.audit(pub, pub, pub, reps=10, claims=reg.ordered())
+    after, table = "".join(cl.pages(audits).values()), cl.render(audits)
     assert new in reg.ordered() and "## C950" in after
 
     def section(text, cid):
-        return text.split(f"## {cid}\n", 1)[1].split("\n## ", 1)[0]
+        return text.split(f"## {cid}\n", 1)[1].split("\n## ", 1)[0].split("\n# ", 1)[0].rstrip("\n")
 
     for c in some:
-        assert f"[{c.id}](#{c.id.lower()})" in after and section(before, c.id) == section(after, c.id)
+        assert f"[{c.id}](claims/results_discrete.md#{c.id.lower()})" in table
+        assert section(before, c.id) == section(after, c.id)
     ids = [c.id for c in cl.claims()]
     assert len(ids) == len(set(ids)) and all(cl.engine._ID.fullmatch(i) for i in ids)
 
@@ -508,3 +510,18 @@ def test_turned_matches_an_item_within_its_own_part():
     assert turned(paper, clean) == [("w10: GE", "120 vs 90", "102 vs 102")]
     clean = verdict(("forced", "100 vs 100", "every run solved is the ceiling"), ("for", "102 vs 101"))
     assert turned(paper, clean) == []  # forced in the other view: uninformative, not against
+
+
+def test_the_views_do_not_import_the_engine():
+    """The engine reads the views; the views (frames, cells, the budget) know nothing of grading:
+    no import cycle between engine.py and views.py (issue 25 item 5)."""
+    import ast
+    from pathlib import Path
+
+    import gdir.claims.views as views
+
+    tree = ast.parse(Path(views.__file__).read_text())
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)} | {
+        a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names
+    }
+    assert not {m for m in imported if m and m.startswith("gdir.claims") and m not in ("gdir.claims.names",)}

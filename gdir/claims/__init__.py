@@ -45,7 +45,9 @@ from gdir.claims import (  # isort: skip
     appendix_continuous,
 )
 from gdir.claims import audit as audit_module
-from gdir.claims import views
+from gdir.claims import coverage, views
+from gdir.claims import render as render_module
+from gdir.claims.annotate import annotate
 from gdir.claims.audit import Audit, across, audit, claim_cells, clean_cell_ids, needed_cells
 from gdir.claims.engine import (
     AGAINST,
@@ -73,7 +75,7 @@ from gdir.claims.engine import (
     grade,
 )
 from gdir.claims.names import PPO_AGENTS, TABULAR_AGENTS, is_ppo, is_random_range
-from gdir.claims.render import main, render
+from gdir.claims.render import main, pages, render
 from gdir.claims.stats import REPS, SEED, poi, probability_of_improvement_ci
 from gdir.claims.views import (
     CLEAN_ROOT,

@@ -42,6 +42,9 @@ import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+# The views know nothing of the grading: the engine reads them, never the other way round.
+from gdir.claims.views import BUDGET, Missing, View, _true  # noqa: F401 (re-exported)
+
 FOR, TIE, AGAINST, FORCED = "for", "tie", "against", "forced"
 OUTCOMES = (FOR, TIE, AGAINST, FORCED)
 ALL, EFFECT, MOST, TREND, SOME = "all", "effect", "most", "trend", "some"
@@ -65,8 +68,6 @@ THRESHOLDS = {
 }
 
 _ID = re.compile(r"C\d{2,3}")
-#: The run budget: an unsolved first solve counts as run 100; 100 runs solved is every run.
-BUDGET = 100
 #: The values the environment forces on every agent (``compare(..., forced=...)``): no agent
 #: first solves before run 1, none solves more than every run.
 FIRST_FLOOR = (1.0, "run 1 is the floor")
@@ -172,13 +173,13 @@ class Part:
         """The uninformative items: decided by the environment, not by the agents."""
         return [i for i in self.items if i.outcome == FORCED]
 
-    def tally(self) -> str:
+    def tally(self, short: bool = False) -> str:
+        """``3 for, 1 tie, 0 against, 2 forced (all: ...)``; ``short``: the quantifier unexplained."""
         f, t, a = self.counts
         u = self.count(FORCED)
         forced = f", {u} forced" if u else ""
-        return (
-            f"{f} for, {t} tie{'s' * (t != 1)}, {a} against{forced} ({self.quantifier}: {THRESHOLDS[self.quantifier]})"
-        )
+        rule = self.quantifier if short else f"{self.quantifier}: {THRESHOLDS[self.quantifier]}"
+        return f"{f} for, {t} tie{'s' * (t != 1)}, {a} against{forced} ({rule})"
 
 
 @dataclass(frozen=True)
@@ -207,10 +208,6 @@ class Verdict:
         u = worst.count(FORCED)
         forced = f", {u} forced" if u else ""
         return f"{worst.what}: {worst.counts[0]} for, {worst.counts[1]} tie, {worst.counts[2]} against{forced}{tail}"
-
-
-class Missing(LookupError):
-    """A cell the claim reads is not in the view."""
 
 
 # --- items --------------------------------------------------------------------------------------
@@ -302,8 +299,6 @@ class Claim:
 
     def evaluate(self, view, func: Callable | None = None) -> Verdict:
         """The verdict on ``view`` (a View or a frame); a missing cell: not checkable."""
-        from gdir.claims.views import View
-
         v = view if isinstance(view, View) else View(view)
         try:
             out = (func or self.func)(v)
@@ -450,14 +445,3 @@ def _fmt(x) -> str:
 def fs(v: float) -> str:
     """A first solve run with the budget rule made visible (unsolved = ``-``)."""
     return "-" if v >= BUDGET else _fmt(v)
-
-
-def _true(x) -> bool:
-    """A boolean-dtype cell that is True (not NA)."""
-    return not _nan(x) and x is not _pd_na() and bool(x)
-
-
-def _pd_na():
-    import pandas as pd
-
-    return pd.NA

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-from gdir.claims.engine import BUDGET, Missing, _true
 from gdir.claims.names import (
     AGENT_ROWS,
     AGENT_TABLES,
@@ -35,6 +34,8 @@ from gdir.claims.names import (
     ppo_env,
 )
 
+#: The run budget: an unsolved first solve counts as run 100; 100 runs solved is every run.
+BUDGET = 100
 ROOT = Path(__file__).resolve().parents[2]
 PUBLISHED = ROOT / "paper_tables" / "published"
 CLEAN_ROOT = "results-clean-r100"
@@ -84,6 +85,10 @@ _RECORD = (
 )
 
 
+class Missing(LookupError):
+    """A cell the claim reads is not in the view."""
+
+
 class ResultsMissing(RuntimeError):
     """A results folder the claims read is missing or holds no result (one line, naming it)."""
 
@@ -105,6 +110,11 @@ def _pd_na():
     import pandas as pd
 
     return pd.NA
+
+
+def _true(x) -> bool:
+    """A boolean-dtype cell that is True (not NA)."""
+    return not (x is None or (isinstance(x, float) and math.isnan(x))) and x is not _pd_na() and bool(x)
 
 
 def records(frame) -> list[dict]:

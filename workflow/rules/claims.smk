@@ -1,4 +1,7 @@
-# The claims audit (issue 8 item 5): paper_tables/claims.md, outside `all`.
+# The claims audit (issue 8 item 5; three layers, issue 25): paper_tables/claims.md (the verdict
+# and one table of every claim), paper_tables/claims/ (the full evidence, one page per part of
+# the paper) and paper_tables/claims.html (the paper annotated, a page of `snakemake --report`),
+# outside `all`.
 #
 #   snakemake -j2 claims    # computes the results-clean-r100/ cells the claims read, then renders
 #
@@ -37,6 +40,8 @@ if DEFAULT:
     rule claims:
         output:
             md="paper_tables/claims.md",
+            pages=directory("paper_tables/claims"),
+            html=report("paper_tables/claims.html", caption="../report/claims.rst", category="audit"),
             code=code_record("paper_tables", "claims"),
         input:
             paper=claims_paper_files,

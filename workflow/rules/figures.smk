@@ -9,11 +9,13 @@
 
 rule figures:
     # Every figure and the report's table pages (from the committed results: under a minute),
-    # and the claims audit and the robustness report as pages of the report.
+    # and the claims audit, the annotated paper and the robustness report as pages of the report.
     input:
         figure_files(),
         table_html_files(),
         [f"{FIGURES}/pages/{page}.html" for page in ("claims", "robustness")],
+        # the paper annotated with the claims' verdicts (workflow/rules/claims.smk)
+        ["paper_tables/claims.html"] if DEFAULT else [],
         # with config extra_envs: the beyond table, figure and page (workflow/rules/beyond.smk)
         beyond_report_files(),
 
