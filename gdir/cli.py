@@ -297,6 +297,34 @@ def cmd_beyond(args) -> int:
         return _fail(str(exc))
 
 
+def cmd_guides(args) -> int:
+    """How good must the guide be? guides.md, .tex and the figure (gdir/guide_study.py)."""
+    from gdir import guide_study as gs
+    from gdir.guides import GuideError
+
+    limits = dict(args.limit)
+    try:
+        if args.cells:
+            for cell in gs.grid_cells(args.env, args.guide or gs.GUIDES, args.seeds, args.instances, limits):
+                print(cell.id)
+            return 0
+        gs.render(
+            args.results,
+            args.env,
+            args.guide or gs.GUIDES,
+            args.seeds,
+            args.instances,
+            limits,
+            md=args.out_md,
+            tex=args.out_tex,
+            png=args.png,
+            pdf=args.pdf,
+        )
+    except (gs.GuideStudyError, GuideError) as exc:
+        return _fail(str(exc))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     from gdir import sources
 
@@ -416,6 +444,27 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--png", help="write the figure here (PNG)")
     p.add_argument("--pdf", help="write the figure here (PDF)")
     p.set_defaults(func=cmd_beyond)
+
+    p = sub.add_parser("guides", help="how good must the guide be? GDIR under other guides: tables and figure (rliable)")
+    p.add_argument("--env", action="append", default=[], help="an env id of the study (repeat)")
+    p.add_argument("--guide", action="append", default=[], help="a guide id (repeat; default: the study's)")
+    p.add_argument("--results", default="results")
+    p.add_argument("--seeds", type=int, default=20, help="trials 0..SEEDS")
+    p.add_argument("--instances", type=int, default=20, help="instances 2..INSTANCES+1")
+    p.add_argument(
+        "--limit",
+        action="append",
+        default=[],
+        type=_beyond_limit,
+        metavar="ENV=SxI",
+        help="cap ENV's seeds at S and instances at I (repeat; config guides_limits)",
+    )
+    p.add_argument("--cells", action="store_true", help="print the grid's cell ids instead")
+    p.add_argument("--out-md", default="paper_tables/guides.md")
+    p.add_argument("--out-tex", default="paper_tables/guides.tex")
+    p.add_argument("--png", help="write the figure here (PNG)")
+    p.add_argument("--pdf", help="write the figure here (PDF)")
+    p.set_defaults(func=cmd_guides)
 
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
     p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")

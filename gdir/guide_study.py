@@ -70,12 +70,13 @@ def draws(env: str, seeds: int, instances: int) -> list[Draw]:
 
 def sizes(envs, seeds: int, instances: int, limits=None) -> dict[str, tuple[int, int]]:
     """``env -> (seeds, instances)``: the config's, capped per env id by ``limits``
-    (``{env: {seeds: s, instances: i}}``; ``None`` lifts a cap).  A cap on an env not in
-    ``envs`` is an error (a typo would cap nothing)."""
+    (``{env: {seeds: s, instances: i}}``; ``None`` lifts a cap).  A cap on an env id that
+    ``envs`` does not list has no effect; one that is no env id is an error (its closest names)."""
+    from gdir import experiments as ex
+
     limits = dict(limits or {})
-    unknown = sorted(set(limits) - set(envs))
-    if unknown:
-        raise GuideStudyError(f"guides_limits names env ids that guides_envs does not list: {', '.join(unknown)}")
+    for env in limits:
+        ex.extra_env(env)
     out = {}
     for env in envs:
         cap = limits.get(env) or {}

@@ -38,7 +38,11 @@ def _options_tag(prefix, names):
 #: Options of the derived analyses (the keys of their outputs with their code and inputs).
 ROBUSTNESS_OPTIONS = ("robustness_seeds", "robustness_instances")
 BEYOND_OPTIONS = ("extra_envs", "robustness_seeds", "robustness_instances", "beyond_limits")
+#: The guide study's options (workflow/rules/guides.smk): its envs, guides and per-env caps, and
+#: the robustness grid's seeds and instances it draws from.
+GUIDES_OPTIONS = ("guides_envs", "guides", "robustness_seeds", "robustness_instances", "guides_limits")
 ROBUSTNESS_TAG = _options_tag("robustness", ROBUSTNESS_OPTIONS)
+GUIDES_TAG = _options_tag("guides", GUIDES_OPTIONS)
 BEYOND_TAG = _options_tag("beyond", BEYOND_OPTIONS)
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
 TAG = results_tag(FIDELITY, RUNS)
@@ -339,6 +343,46 @@ def beyond_report_files():
     return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if not BEYOND_TAG else beyond_files()
 
 
+# --- the guide study (workflow/rules/guides.smk, gdir/guide_study.py) ---
+
+#: The study's env ids (config `guides_envs`) and guides (config `guides`), looked up now: a typo
+#: stops the workflow with the closest valid names.
+GUIDES_ENVS = [ex.extra_env(e) for e in config.get("guides_envs", [])]
+GUIDES = list(config.get("guides", []))
+GUIDES_LIMITS = config.get("guides_limits", {})
+
+
+def guides_grid():
+    """Every cell of the guide study (its exact and no-guide references are the paper's cell ids),
+    the robustness grid's seeds and instances capped per env by guides_limits."""
+    from gdir.guide_study import grid_cells
+
+    if "grid" not in _GUIDES:
+        _GUIDES["grid"] = grid_cells(
+            GUIDES_ENVS, GUIDES, config["robustness_seeds"], config["robustness_instances"], GUIDES_LIMITS
+        )
+    return _GUIDES["grid"]
+
+
+_GUIDES = {}
+
+
+def guides_inputs(wildcards):
+    """Every cell `gdir guides` reads, missing ones through shards (none without envs)."""
+    return cell_inputs(guides_grid()) if GUIDES_ENVS else []
+
+
+def guides_files():
+    """The guides rule's outputs: paper_tables*/guides.{md,tex}, paper_figures*/guides.{png,pdf}
+    (tagged folders for options other than the shipped config's)."""
+    return [
+        f"{TABLES}{GUIDES_TAG}/guides.md",
+        f"{TABLES}{GUIDES_TAG}/guides.tex",
+        f"{FIGURES}{GUIDES_TAG}/guides.png",
+        f"{FIGURES}{GUIDES_TAG}/guides.pdf",
+    ]
+
+
 # --- shards: many cells in one job (gdir/shards.py; rule shard in workflow/rules/cells.smk) ---
 
 #: logs/shards/<name>/: a shard's cells file (written while planning), its marker `done` (the
@@ -429,6 +473,8 @@ def planner(root):
             lazy = {"robustness": (lambda: {c.id for c in robustness_grid()}, base)}
             if EXTRA_ENVS:  # the beyond grid: its trial-0 cells are the part that may meet the tables'
                 lazy["beyond"] = (lambda: {c.id for c in beyond_grid()}, {c.id for c in beyond_base_cells()})
+            if GUIDES_ENVS:  # the guide study: its exact and no-guide cells are the paper's ids
+                lazy["guides"] = (lambda: {c.id for c in guides_grid()}, set())
         elif root == CLEAN_RESULTS:
             from gdir.claims import clean_cell_ids
 
@@ -538,6 +584,7 @@ DERIVED_CODE = {
     "cells_csv": ("gdir.cli:main,cmd_frame",),
     "figures": ("gdir.figures.__main__",),
     "beyond": ("gdir.cli:main,cmd_beyond",),
+    "guides": ("gdir.cli:main,cmd_guides",),
 }
 DERIVED_STAMPS = "logs/derived-code-changed"
 _DERIVED = {}
@@ -545,7 +592,7 @@ _DERIVED_STAMPED = {}
 
 
 #: The configuration each kind of derived output depends on: part of its key with its code.
-DERIVED_CONFIG = {"robustness": ROBUSTNESS_OPTIONS, "beyond": BEYOND_OPTIONS}
+DERIVED_CONFIG = {"robustness": ROBUSTNESS_OPTIONS, "beyond": BEYOND_OPTIONS, "guides": GUIDES_OPTIONS}
 
 
 def _entry_point_modules():
