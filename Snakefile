@@ -31,6 +31,9 @@ for _limits in ("beyond_limits", "guides_limits"):
         elif isinstance(_limit, dict):
             config[_limits][_env] = {k: int(v) if isinstance(v, str) and v.isdigit() else v for k, v in _limit.items()}
 
+# The guide `true` unquoted is YAML's boolean (in the config file or in `--config 'guides=[true]'`).
+if isinstance(config.get("guides"), list):
+    config["guides"] = [str(g).lower() if isinstance(g, bool) else g for g in config["guides"]]
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

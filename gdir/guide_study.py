@@ -232,7 +232,9 @@ def answer(rep: dict) -> list[str]:
     for kind, what in (("offset", "a displaced goal (offset / diameter)"), ("noise", "a noisy guide (noise / range)")):
         parts, pairs = [], 0
         for fam in families:
-            rows = [b for b in rep["break_even"] if b["kind"] == kind and _family(b["env"]).label == fam and b["tested"]]
+            rows = [
+                b for b in rep["break_even"] if b["kind"] == kind and _family(b["env"]).label == fam and b["tested"]
+            ]
             if not rows:
                 continue
             pairs = max(pairs, len(rows))
@@ -242,7 +244,8 @@ def answer(rep: dict) -> list[str]:
         if parts:
             sentences.append(
                 f"With {what}, GDIR still beats no guide (probability of improvement, 95 % interval above 0.5) up to: "
-                + ", ".join(parts) + " (the median break-even error over the environments and agents of each family)."
+                + ", ".join(parts)
+                + " (the median break-even error over the environments and agents of each family)."
             )
     true = [c for c in rep["cells"] if c["guide"] == "true"]
     if true:
@@ -341,7 +344,14 @@ def _iqm_text(e) -> str:
 
 
 def _tex(text: str) -> str:
-    for a, b in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("_", r"\_"), ("#", r"\#"), (">=", r"$\geq$")):
+    for a, b in (
+        ("\\", r"\textbackslash{}"),
+        ("&", r"\&"),
+        ("%", r"\%"),
+        ("_", r"\_"),
+        ("#", r"\#"),
+        (">=", r"$\geq$"),
+    ):
         text = text.replace(a, b)
     return text
 
@@ -403,7 +413,8 @@ def guides_figure(rep: dict):
             exact = by["exact"]
             for kind in ERROR_KINDS:
                 series = sorted(
-                    [exact] + [e for e in cells if e["kind"] == kind and e["error"] is not None], key=lambda e: e["error"]
+                    [exact] + [e for e in cells if e["kind"] == kind and e["error"] is not None],
+                    key=lambda e: e["error"],
                 )
                 if len(series) < 2:
                     continue
@@ -427,7 +438,9 @@ def guides_figure(rep: dict):
     return fig
 
 
-def render(results: str, envs, guide_ids=GUIDES, seeds=0, instances=0, limits=None, md=None, tex=None, png=None, pdf=None):
+def render(
+    results: str, envs, guide_ids=GUIDES, seeds=0, instances=0, limits=None, md=None, tex=None, png=None, pdf=None
+):
     """Write the study's outputs; returns the report."""
     from gdir.results import write_text_atomic
 

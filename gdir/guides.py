@@ -264,7 +264,8 @@ def guide(guide_id: str) -> tuple[Guide, dict]:
         close = difflib.get_close_matches(guide_id, names, n=3, cutoff=0.5)
         broken = "".join(f" (note: {why})" for why in _BROKEN.values())
         raise GuideError(
-            f"unknown guide {guide_id!r}; " + (f"closest: {', '.join(close)}; " if close else "")
+            f"unknown guide {guide_id!r}; "
+            + (f"closest: {', '.join(close)}; " if close else "")
             + f"valid: {', '.join(g.grammar or g.name for g in guides())}{broken}"
         )
     return found
@@ -300,13 +301,13 @@ def guided_agent(agent: str, guide_id: str) -> str:
 
 
 def alias(agent: str) -> str:
-    """The paper's agent a guided agent id is an alias of (``exact``: the GDIR agent, ``none``:
-    its twin), else the id itself."""
+    """The paper's agent a guided agent id is an alias of (``exact``, and ``offset-0`` where it
+    applies, whose decoy is the goal: the GDIR agent; ``none``: its twin), else the id itself."""
     parts = split_agent(agent)
     if parts is None:
         return agent
     base, gid = parts
-    if gid == "exact":
+    if gid in ("exact", "offset-0"):
         return base
     if gid == "none":
         return dict(GUIDED_AGENTS)[base]

@@ -100,7 +100,10 @@ def test_the_exact_guide_is_the_paper_gdir_cell(agent, env):
     exact = _compute(cell.id)
     assert exact["runs_detail"] == paper["runs_detail"] and exact["summary"] == paper["summary"]
     twin = dict(gd.GUIDED_AGENTS)[agent]
-    assert _compute(f"{env}/{agent}-guide-none/replay/trial-0")["runs_detail"] == _compute(f"{env}/{twin}/replay/trial-0")["runs_detail"]
+    assert (
+        _compute(f"{env}/{agent}-guide-none/replay/trial-0")["runs_detail"]
+        == _compute(f"{env}/{twin}/replay/trial-0")["runs_detail"]
+    )
     assert gd.alias(f"{agent}-guide-exact") == agent and gd.alias(f"{agent}-guide-none") == twin
 
 
@@ -108,9 +111,13 @@ def test_offset_0_is_the_exact_guide_and_a_far_decoy_is_not():
     paper = _compute("unwalled-maze-20/go-explore-count-gdir/replay/trial-3", runs=20)
     assert _compute("unwalled-maze-20/go-explore-count-gdir-guide-offset-0/replay/trial-3", runs=20) == {
         **paper,
-        "cell": {**paper["cell"], "id": paper["cell"]["id"].replace("gdir/", "gdir-guide-offset-0/"),
-                 "agent": "go-explore-count-gdir-guide-offset-0"},
+        "cell": {
+            **paper["cell"],
+            "id": paper["cell"]["id"].replace("gdir/", "gdir-guide-offset-0/"),
+            "agent": "go-explore-count-gdir-guide-offset-0",
+        },
     }
+    assert gd.alias("go-explore-count-gdir-guide-offset-0") == "go-explore-count-gdir"
     far = _compute("unwalled-maze-20/go-explore-count-gdir-guide-offset-d2/replay/trial-3", runs=20)
     assert far["runs_detail"] != paper["runs_detail"]
 
@@ -234,12 +241,18 @@ def study(tmp_path_factory):
 
 def test_the_grid_reads_the_paper_cells_for_its_references():
     ids = [c.id for c in gs.grid_cells(ENVS, STUDY_GUIDES, 1, 0)]
-    assert "walled-maze-10/explore-count-gdir/replay/trial-1" in ids and "walled-maze-10/explore-count/replay/trial-0" in ids
-    assert not any("guide-exact" in i or "guide-none" in i for i in ids)
+    assert (
+        "walled-maze-10/explore-count-gdir/replay/trial-1" in ids
+        and "walled-maze-10/explore-count/replay/trial-0" in ids
+    )
+    assert not any("guide-exact" in i or "guide-none" in i or "guide-offset-0" in i for i in ids)
     assert not any(i.startswith("hanoi-3/") and "offset" in i for i in ids)
     # 3 agents x 2 trials: (exact, none and 7 guides) on the maze, (exact, none and 4) on Hanoi.
     assert len(ids) == 3 * 2 * (9 + 6)
-    assert len(gs.grid_cells(["unwalled-maze-10"], ["true"], 2, 3, {"unwalled-maze-10": {"seeds": 1, "instances": 2}})) == 3 * 3 * 4
+    assert (
+        len(gs.grid_cells(["unwalled-maze-10"], ["true"], 2, 3, {"unwalled-maze-10": {"seeds": 1, "instances": 2}}))
+        == 3 * 3 * 4
+    )
 
 
 def test_break_even_is_the_largest_error_that_still_beats_no_guide(study):
@@ -296,14 +309,15 @@ def test_the_figure(study):
     assert maze.get_title() == registry.agent_label("go-explore-gdir")
     band = [p for p in maze.patches]
     assert band and band[0].get_y() == 50 and band[0].get_height() == 0  # the twin's interval: all 50
-    lines = {ln.get_label(): ln for ln in maze.get_lines()}
-    offset = lines["offset"]
+    series = {c.get_label(): c.lines[0] for c in maze.containers}
+    offset = series["offset"]
     assert list(offset.get_xdata()) == pytest.approx([0, 2 / 18, 4 / 18, 8 / 18])
     assert list(offset.get_ydata()) == [1, 1, 1, 80]
     assert to_hex(offset.get_color()) == to_hex(registry.agent("go-explore-gdir").colour)
+    assert series["noise"].get_linestyle() == "--" and list(series["noise"].get_xdata()) == pytest.approx([0, 0.1, 1.0])
+    assert [ln.get_label() for ln in maze.get_lines() if ln.get_linestyle() == ":"] == ["true (BFS)"]
     hanoi = axes[3]
-    assert "offset" not in {ln.get_label() for ln in hanoi.get_lines()}
-    assert "noise" in {ln.get_label() for ln in hanoi.get_lines()}
+    assert {c.get_label() for c in hanoi.containers} == {"noise"}
 
 
 # --- done when 4: a user's guide through gdir.guides ---------------------------------------------------------
@@ -345,22 +359,59 @@ def plugin_site(tmp_path_factory) -> Path:
 def _gdir(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
     env = checkout_env()
     env["PYTHONPATH"] = env["PYTHONPATH"] + ":" + str(site)
-    return subprocess.run([sys.executable, "-m", "gdir.cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "gdir.cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600
+    )
 
 
 def test_a_plugin_guide_runs_through_cells_and_the_study(plugin_site, tmp_path):
-    ids = _gdir(plugin_site, tmp_path, "guides", "--env", "walled-maze-10", "--guide", "scaled-5", "--seeds", "1",
-                "--instances", "0", "--cells")
+    ids = _gdir(
+        plugin_site,
+        tmp_path,
+        "guides",
+        "--env",
+        "walled-maze-10",
+        "--guide",
+        "scaled-5",
+        "--seeds",
+        "1",
+        "--instances",
+        "0",
+        "--cells",
+    )
     assert ids.returncode == 0, ids.stderr
     cells = ids.stdout.split()
     assert "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-1" in cells and len(cells) == 3 * 3 * 2
     run = _gdir(plugin_site, tmp_path, "run-many", *cells, "--results", str(tmp_path / "results"), "--runs", "5")
     assert run.returncode == 0, run.stdout + run.stderr
-    doc = json.loads((tmp_path / "results" / f"{cells[2]}.json").read_text())
-    assert "scaled_guide/__init__.py" in doc["provenance"]["key"]["modules"] and "gdir/guides.py" in doc["provenance"]["key"]["modules"]
-    out = _gdir(plugin_site, tmp_path, "guides", "--env", "walled-maze-10", "--guide", "scaled-5", "--seeds", "1",
-                "--instances", "0", "--results", str(tmp_path / "results"), "--out-md", "g.md", "--out-tex", "g.tex",
-                "--png", "g.png")
+    doc = json.loads(
+        (tmp_path / "results" / "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-1.json").read_text()
+    )
+    assert (
+        "scaled_guide/__init__.py" in doc["provenance"]["key"]["modules"]
+        and "gdir/guides.py" in doc["provenance"]["key"]["modules"]
+    )
+    out = _gdir(
+        plugin_site,
+        tmp_path,
+        "guides",
+        "--env",
+        "walled-maze-10",
+        "--guide",
+        "scaled-5",
+        "--seeds",
+        "1",
+        "--instances",
+        "0",
+        "--results",
+        str(tmp_path / "results"),
+        "--out-md",
+        "g.md",
+        "--out-tex",
+        "g.tex",
+        "--png",
+        "g.png",
+    )
     assert out.returncode == 0, out.stderr
     md = (tmp_path / "g.md").read_text()
     assert "| scaled-5 |" in md and "`scaled-5`: exact x 5/10" in md and (tmp_path / "g.png").stat().st_size > 0
