@@ -357,26 +357,31 @@ def _tex(text: str) -> str:
 
 
 def render_tex(rep: dict) -> str:
+    """One longtable per environment: a row per guide (its error and, per agent, the probability
+    of improvement over no guide), then the break-even errors."""
     from gdir.robustness import tex_longtable
 
     out = []
     for info in rep["envs"]:
         env = info["env"]
-        cols = _columns(rep, env)
-        spec = "l" + "c" * (len(cols) + 2)
-        header = "Agent & " + " & ".join(_tex(g) for g in cols) + r" & b.-e. offset & b.-e. noise \\"
+        spec = "ll" + "c" * len(AGENTS)
+        header = "Guide & error & " + " & ".join(_tex(_agent_label(a)) for a in AGENTS) + r" \\"
+        by = {(c["agent"], c["guide"]): c for c in rep["cells"] if c["env"] == env}
         body = []
-        for agent in AGENTS:
-            cells = {c["guide"]: c for c in rep["cells"] if c["env"] == env and c["agent"] == agent}
-            bes = {b["kind"]: b for b in rep["break_even"] if b["env"] == env and b["agent"] == agent}
-            row = [_agent_label(agent)] + [_poi_text(cells[g]["poi"]) for g in cols]
-            row += [_break_text(bes["offset"]), _break_text(bes["noise"])]
-            body.append(" & ".join(_tex(r).replace(" [", r"\newline[") for r in row) + r" \\")
+        for gid in _columns(rep, env):
+            err = by[(AGENTS[0], gid)]["error"]
+            cells = [_poi_text(by[(a, gid)]["poi"]) for a in AGENTS]
+            body.append(" & ".join(_tex(x) for x in [gid, "-" if err is None else f"{err:.2f}", *cells]) + r" \\")
+        bes = {(b["agent"], b["kind"]): b for b in rep["break_even"] if b["env"] == env}
+        body.append(r"\midrule")
+        for kind in ERROR_KINDS:
+            row = [f"break-even {kind}", ""] + [_break_text(bes[(a, kind)]) for a in AGENTS]
+            body.append(" & ".join(_tex(x) for x in row) + r" \\")
         caption = (
-            f"{_tex(_env_label(env))}: probability of improvement of each guide over no guide (first solve "
-            r"sooner), 95\% interval; break-even errors (b.-e.)."
+            f"{_tex(_env_label(env))}: probability that the guided agent first solves sooner than no guide "
+            r"(rliable, 95\% interval; + above 0.5, - below) and the break-even errors."
         )
-        out += tex_longtable(spec, caption, header, [b.replace(r"\newline", " ") for b in body])
+        out += tex_longtable(spec, caption, header, body)
     if not out:
         out = ["% the guide study has no environments", ""]
     return "\n".join([f"% {' '.join(answer(rep))}", *out])
