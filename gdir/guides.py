@@ -429,12 +429,11 @@ FAMILY = "guided"
 def _register(name: str) -> None:
     from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
 
-    register_agent_family(AgentFamily(name=FAMILY, label="Go-Explore under a guide", source="gdir.guides"))
+    register_agent_family(AgentFamily(name=FAMILY, source="gdir.guides"))
     register_agent(
         AgentSpec(
             f"{name}{SEPARATOR}G",
             FAMILY,
-            label=None,
             applies_to=("discrete",),
             replay=True,
             gdir=True,

@@ -103,6 +103,7 @@ AGENT_FAMILIES: dict[str, dict] = {
     "tabular": {"label": "Tabular", "order": 1},
     "go-explore": {"label": "Go-Explore", "order": 2},
     "ppo": {"label": "PPO", "order": 3},
+    "guided": {"label": "Go-Explore under a guide", "order": 4},
 }
 
 #: Agents: ``label`` (the paper's row label; for a parametrised agent a format string over its
@@ -135,4 +136,8 @@ AGENTS: dict[str, dict] = {
         "order": 14,
         "short_label": "PPO (continuous)",
     },
+    # The guide study's agents (gdir/guides.py, gdir's own gdir.agents plugin): the GDIR agent's hue.
+    "go-explore-gdir-guide-G": {"label": "Go-Explore GDIR, guide {guide}", "colour": "#9467bd", "order": 15},
+    "go-explore-count-gdir-guide-G": {"label": "Go-Explore-Count GDIR, guide {guide}", "colour": "#1f77b4", "order": 16},
+    "explore-count-gdir-guide-G": {"label": "Explore-Count GDIR, guide {guide}", "colour": "#d62728", "order": 17},
 }

@@ -36,7 +36,8 @@ def test_the_paper_families_and_agents_in_the_papers_order():
     # First, in the paper's order; a plugin that an earlier test of this process loaded (gdir's
     # own: acrobot, frozenlake, minigrid) comes after them (two xdist workers share the files).
     assert [f.name for f in registry.env_families()][: len(PAPER_FAMILIES)] == list(PAPER_FAMILIES)
-    assert [f.name for f in registry.agent_families()] == ["tabular", "go-explore", "ppo"]
+    # An agent plugin of gdir's own (the guided agents, gdir/guides.py) likewise after the paper's.
+    assert [f.name for f in registry.agent_families()][:3] == ["tabular", "go-explore", "ppo"]
     rows = [a for _, a in ex.AGENT_ROWS]
     assert list(registry.agent_names())[: len(rows)] == rows  # Tables 8-19's rows come first
     assert registry.gdir_twins() == (
@@ -45,6 +46,9 @@ def test_the_paper_families_and_agents_in_the_papers_order():
         ("explore-count-gdir", "explore-count"),
     )
     for a in registry.agents():
+        if a.family == "guided":  # gdir's own guided agents, loaded by an earlier test of this process
+            assert a.source.startswith("plugin ") and "gdir.guides:" in a.source, a
+            continue
         assert a.colour and a.label and a.source == "builtin", a
         if a.gdir:  # a GDIR agent shares its twin's hue
             assert a.colour == registry.agent(a.base).colour

@@ -31,6 +31,7 @@ ALLOWED = {
     "gdir/registry.py": "the registry (its index of where the paper's records are declared)",
     "gdir/envs/*.py": "the environment modules declare their families",
     "gdir/agents/*.py": "the agent modules declare their agents",
+    "gdir/guides.py": "declares the guided GDIR agents (gdir's own gdir.agents plugin, issue 24)",
     "gdir/presentation.py": "how the records are shown (labels, colours, order, titles), keyed by name",
     "gdir/experiments.py": "the paper's grid: which cells feed which table and figure",
     "gdir/claims/*.py": "the claims' sentences and the cells each claim reads",
