@@ -53,6 +53,8 @@ rule guides_outputs:
 
 
 rule guides:
-    # The target: the guide study's cells (through guides_outputs) and its table and figure.
+    # The target: the guide study's cells (through guides_outputs), its table and figure, and with
+    # the shipped config its page of the report (rule page_html, workflow/rules/figures.smk).
     input:
         guides_files(),
+        [] if GUIDES_TAG else [f"{FIGURES}/pages/guides.html"],
