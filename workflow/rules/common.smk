@@ -367,6 +367,14 @@ def guides_grid():
 _GUIDES = {}
 
 
+def guides_references():
+    """The guide study's cells that the tables may read too: trial 0 of the exact guide (the
+    paper's GDIR cell) and of no guide (its twin) on each plain env, without planning the grid."""
+    from gdir.guide_study import AGENTS, Draw, cell_of
+
+    return {cell_of(a, g, Draw(e, 0, 1)).id for e in GUIDES_ENVS for a in AGENTS for g in ("exact", "none")}
+
+
 def guides_inputs(wildcards):
     """Every cell `gdir guides` reads, missing ones through shards (none without envs)."""
     return cell_inputs(guides_grid()) if GUIDES_ENVS else []
@@ -473,8 +481,8 @@ def planner(root):
             lazy = {"robustness": (lambda: {c.id for c in robustness_grid()}, base)}
             if EXTRA_ENVS:  # the beyond grid: its trial-0 cells are the part that may meet the tables'
                 lazy["beyond"] = (lambda: {c.id for c in beyond_grid()}, {c.id for c in beyond_base_cells()})
-            if GUIDES_ENVS:  # the guide study: its exact and no-guide cells are the paper's ids
-                lazy["guides"] = (lambda: {c.id for c in guides_grid()}, set())
+            if GUIDES_ENVS:  # the guide study: its trial-0 references (the paper's ids) may meet the tables'
+                lazy["guides"] = (lambda: {c.id for c in guides_grid()}, guides_references())
         elif root == CLEAN_RESULTS:
             from gdir.claims import clean_cell_ids
 
