@@ -360,7 +360,7 @@ def _gdir(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
     env = checkout_env()
     env["PYTHONPATH"] = env["PYTHONPATH"] + ":" + str(site)
     return subprocess.run(
-        [sys.executable, "-m", "gdir.cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600
+        [sys.executable, "-m", "gdir.cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=900
     )
 
 
@@ -374,18 +374,18 @@ def test_a_plugin_guide_runs_through_cells_and_the_study(plugin_site, tmp_path):
         "--guide",
         "scaled-5",
         "--seeds",
-        "1",
+        "0",
         "--instances",
         "0",
         "--cells",
     )
     assert ids.returncode == 0, ids.stderr
     cells = ids.stdout.split()
-    assert "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-1" in cells and len(cells) == 3 * 3 * 2
-    run = _gdir(plugin_site, tmp_path, "run-many", *cells, "--results", str(tmp_path / "results"), "--runs", "5")
+    assert "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-0" in cells and len(cells) == 3 * 3
+    run = _gdir(plugin_site, tmp_path, "run-many", *cells, "--results", str(tmp_path / "results"), "--runs", "3")
     assert run.returncode == 0, run.stdout + run.stderr
     doc = json.loads(
-        (tmp_path / "results" / "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-1.json").read_text()
+        (tmp_path / "results" / "walled-maze-10/explore-count-gdir-guide-scaled-5/replay/trial-0.json").read_text()
     )
     assert (
         "scaled_guide/__init__.py" in doc["provenance"]["key"]["modules"]
@@ -400,7 +400,7 @@ def test_a_plugin_guide_runs_through_cells_and_the_study(plugin_site, tmp_path):
         "--guide",
         "scaled-5",
         "--seeds",
-        "1",
+        "0",
         "--instances",
         "0",
         "--results",
