@@ -8,7 +8,6 @@
 #   snakemake -j2 figures                      # every figure under paper_figures/ (from cache)
 #   snakemake --report paper_report.html figures  # the browsable report: every figure and table
 #   snakemake -j2 beyond --config 'extra_envs=[walled-maze-30]'  # the paper's agents on other environments
-#   snakemake -j2 guides                       # how good must the guide be? (issue 24)
 
 from snakemake.utils import min_version, validate
 
@@ -24,16 +23,12 @@ for _key in ("compute_ppo",):
         config[_key] = config[_key].lower() == "true"
 # `--config 'beyond_limits={acrobot: {seeds: 2, instances: 2}}'` arrives with strings inside a
 # mapping ("2"; "null" for a lifted limit): read them as YAML would.
-for _limits in ("beyond_limits", "guides_limits"):
-    for _env, _limit in (config.get(_limits) or {}).items():
-        if isinstance(_limit, str) and _limit.lower() in ("null", "none", "~", ""):
-            config[_limits][_env] = None
-        elif isinstance(_limit, dict):
-            config[_limits][_env] = {k: int(v) if isinstance(v, str) and v.isdigit() else v for k, v in _limit.items()}
+for _env, _limit in (config.get("beyond_limits") or {}).items():
+    if isinstance(_limit, str) and _limit.lower() in ("null", "none", "~", ""):
+        config["beyond_limits"][_env] = None
+    elif isinstance(_limit, dict):
+        config["beyond_limits"][_env] = {k: int(v) if isinstance(v, str) and v.isdigit() else v for k, v in _limit.items()}
 
-# The guide `true` unquoted is YAML's boolean (in the config file or in `--config 'guides=[true]'`).
-if isinstance(config.get("guides"), list):
-    config["guides"] = [str(g).lower() if isinstance(g, bool) else g for g in config["guides"]]
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
@@ -47,7 +42,6 @@ include: "workflow/rules/robustness.smk"
 include: "workflow/rules/figures_common.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/beyond.smk"
-include: "workflow/rules/guides.smk"
 
 
 report: "workflow/report/workflow.rst"

@@ -19,6 +19,9 @@ Cluster cost is what the scheduler allocated: each job's time from start to comp
 costs with nothing to compute: one shard of present cells submitted again (`--forcerun shard`).
 The cells' own seconds are the sum of their results' `provenance.cpu_seconds` and `wall_seconds`.
 
+`--rehash`: record the current code hash in the scratch clone's results first (content
+unchanged), for a checkout whose committed results predate a code-hash change and are waiting
+to be recomputed; otherwise every stale cell a target reads would be computed too.
 """
 
 from __future__ import annotations
@@ -102,6 +105,9 @@ def main() -> None:
     parser.add_argument("--slice", choices=("robustness", "paper22"), default="robustness")
     parser.add_argument("--per-cell", action="store_true", help="result files as targets (rule cell), not shards")
     parser.add_argument("--repo", type=Path, default=ROOT, help="the checkout to clone (default this one)")
+    parser.add_argument(
+        "--rehash", action="store_true", help="record the current code hash in the clone's results first"
+    )
     parser.add_argument("--keep", action="store_true", help="keep the scratch clone")
     parser.add_argument("--status-seconds", default="2", help="the plugin's first status check (profile: 20)")
     args = parser.parse_args()
@@ -111,6 +117,8 @@ def main() -> None:
     subprocess.run(["git", "clone", "-q", str(args.repo), str(scratch)], check=True)
     env = dict(os.environ, PYTHONPATH=str(scratch), PYTHONWARNINGS="ignore")
     env["PATH"] = f"{Path(sys.executable).parent}:{env.get('PATH', '/usr/bin:/bin')}"
+    if args.rehash:
+        rehash(scratch)
     cells = slice_cells(args.slice, scratch)
     print(
         f"{args.repo} ({subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=scratch, capture_output=True, text=True).stdout.strip()}): "
@@ -183,3 +191,34 @@ def main() -> None:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def rehash(scratch: Path) -> None:
+    sys.path.insert(0, str(scratch))
+    from gdir.cell import cell_modules, code_hash
+    from gdir.experiments import parse_cell
+
+    hashes, n = {}, 0
+    for path in (scratch / "results").glob("**/*.json"):
+        cell = parse_cell(path.relative_to(scratch / "results").with_suffix("").as_posix())
+        if cell.family == "ppo":
+            continue
+        key = cell_modules(cell)
+        hashes.setdefault(key, code_hash(cell, scratch))
+        doc = json.loads(path.read_text())
+        if doc["provenance"].get("code_hash") != hashes[key]:
+            doc["provenance"]["code_hash"] = hashes[key]
+            path.write_text(json.dumps(doc, indent=1) + "\n")
+            n += 1
+    subprocess.run(
+        ["git", "-c", "user.name=bench", "-c", "user.email=bench@localhost", "commit", "-qam", "rehash"],
+        cwd=scratch,
+        check=False,
+    )
+    for sub in ("paper_tables", "paper_figures"):  # rendered after the results again
+        for p in (scratch / sub).rglob("*"):
+            if p.is_file():
+                p.touch()
+    print(f"--rehash: {n} results of the scratch clone record the current code hash")
+
+
+if __name__ == "__main__":
+    main()

@@ -3,7 +3,6 @@
     python benchmarks/envs.py                 # every figure below, as a table
     python benchmarks/envs.py --json out.json # the same, also as JSON
     python benchmarks/envs.py --no-cells      # the micro figures only
-    python benchmarks/envs.py --contract-only # the contract check's cost only
 
 Per environment:
 - ``step_us``: one bare ``env.unwrapped.step`` of the package (the adapter's actions in turn from
@@ -13,16 +12,6 @@ Per environment:
   breadth first from a fresh build (write the state, the real step, read it back, the bookkeeping),
   divided by the pairs; ``states`` and ``pairs`` are its size;
 - ``cached_lookahead_us``: a lookahead of a state already seen (the graph's per-state cache).
-
-Then the cost of the environment contract checked inside every compute
-(:meth:`gdir.envs.base.Graph.check_state`, once per new state), on the environment above with
-the most states and on any ``--contract-env``, in this process: ``contract_ratio`` is the time
-spent inside the check over the rest of its ``explore-count-gdir`` replay cell (100 runs, the
-environment built afresh; ``cell_s`` that rest, in seconds); ``walk_ratio`` the same for the
-bound where the check weighs most, a walk that builds every reachable state's transitions and
-lookahead from a fresh environment and does nothing else.  Each is the least of ``--repeats``
-runs; every run also computes the cell with the check replaced by a no-op and asserts the same
-runs.
 
 Then whole cells (100 runs) through ``gdir run`` in a process each: CPU and wall seconds, import
 and the environment's build included.  gdir's own entry points (pyproject.toml) are put on the
@@ -68,14 +57,6 @@ def load_entry_points() -> None:
         registry._load_plugin(EntryPoint(name, value, registry.ENTRY_POINT_GROUP))
 
 
-def _states(env_id: str) -> dict:
-    from gdir.envs import build_env
-
-    env = build_env(env_id)
-    env.pairs()
-    return env._succ
-
-
 def per_call_us(fn, n: int) -> float:
     t0 = time.perf_counter()
     for _ in range(n):
@@ -118,71 +99,6 @@ def micro(env_id: str, steps: int = 2000, copies: int = 100) -> dict:
     }
 
 
-def contract_cost(env_id: str, repeats: int = 5) -> dict:
-    """The in-compute contract check's share of a cell's CPU time, and of a whole-graph walk."""
-    from gdir.compute import compute_cell
-    from gdir.envs import base, build_env, make_env
-    from gdir.experiments import parse_cell
-
-    cell = parse_cell(f"{env_id}/explore-count-gdir/replay/trial-0")
-    real = base.Graph._check_new, base.Graph.check_start
-    inside = [0.0]
-
-    def timed(fn):
-        def wrapper(*args):
-            t0 = time.perf_counter()
-            try:
-                return fn(*args)
-            finally:
-                inside[0] += time.perf_counter() - t0
-
-        return wrapper
-
-    def walk() -> int:  # every reachable state's transitions (and so its lookahead) from a fresh build
-        env = build_env(env_id)
-        env.reset()
-        todo, done = [env.start], {env.start}
-        while todo:
-            for nxt, *_ in env.transitions(todo.pop()).values():
-                if nxt not in done:
-                    done.add(nxt)
-                    todo.append(nxt)
-        return len(done)
-
-    def run(fn, mode: str):
-        if mode == "timed":
-            base.Graph._check_new, base.Graph.check_start = (timed(f) for f in real)
-        else:
-            base.Graph._check_new = lambda self, succ: None
-            base.Graph.check_start = lambda self: None
-        make_env.cache_clear()  # a fresh environment: every state is new again
-        inside[0] = 0.0
-        t0 = time.perf_counter()
-        out = fn()
-        return out, time.perf_counter() - t0, inside[0]
-
-    best = {"cell": float("inf"), "walk": float("inf"), "cell_s": float("inf")}
-    try:
-        for _ in range(repeats):
-            with_check, total, spent = run(lambda: compute_cell(cell)["runs_detail"], "timed")
-            best["cell"] = min(best["cell"], spent / (total - spent))
-            best["cell_s"] = min(best["cell_s"], total - spent)
-            without, _, _ = run(lambda: compute_cell(cell)["runs_detail"], "off")
-            assert with_check == without, "the contract check changed a result"
-            states, total, spent = run(walk, "timed")
-            best["walk"] = min(best["walk"], spent / (total - spent))
-    finally:
-        base.Graph._check_new, base.Graph.check_start = real
-        make_env.cache_clear()
-    return {
-        "cell": cell.id,
-        "cell_s": round(best["cell_s"], 4),
-        "contract_ratio": round(best["cell"], 4),
-        "states": states,
-        "walk_ratio": round(best["walk"], 4),
-    }
-
-
 def _site() -> str | None:
     """A folder with a ``gdir`` distribution record carrying the entry points, if the installed one lacks them."""
     if {ep.name for ep in entry_points(group="gdir.envs")} >= set(_declared()):
@@ -214,33 +130,18 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--json", help="also write the figures to this file")
     p.add_argument("--no-cells", action="store_true", help="skip the whole cells")
-    p.add_argument("--contract-only", action="store_true", help="only the contract check's cost")
-    p.add_argument(
-        "--contract-env", action="append", default=[], help="also measure the contract check on this env id (repeat)"
-    )
-    p.add_argument("--repeats", type=int, default=5, help="runs of each contract measurement (the least counts)")
     args = p.parse_args(argv)
     warnings.simplefilter("ignore")
     sys.path.insert(0, str(ROOT))
     load_entry_points()
-    out = {"load_average": os.getloadavg(), "envs": [], "contract": [], "cells": []}
-    if not args.contract_only:
-        out["envs"] = [micro(e) for e in ENVS]
-        print("env                          step_us  deepcopy_us  pair_us  states  pairs  cached_lookahead_us")
-        for r in out["envs"]:
-            print(
-                f"{r['env']:28} {r['step_us']:7} {r['deepcopy_us']:12} {r['pair_us']:8} {r['states']:7}"
-                f" {r['pairs']:6}  {r['cached_lookahead_us']}"
-            )
-        heaviest = max(out["envs"], key=lambda r: r["states"])["env"]
-    else:
-        heaviest = max(ENVS, key=lambda e: len(_states(e)))
-    print("\ncell (contract check)                                       cell_s   ratio  states  walk_ratio")
-    for env_id in dict.fromkeys([heaviest, *args.contract_env]):
-        r = contract_cost(env_id, args.repeats)
-        out["contract"].append(r)
-        print(f"{r['cell']:59} {r['cell_s']:7} {r['contract_ratio']:7.2%} {r['states']:7}  {r['walk_ratio']:.2%}")
-    if not (args.no_cells or args.contract_only):
+    out = {"load_average": os.getloadavg(), "envs": [micro(e) for e in ENVS], "cells": []}
+    print("env                          step_us  deepcopy_us  pair_us  states  pairs  cached_lookahead_us")
+    for r in out["envs"]:
+        print(
+            f"{r['env']:28} {r['step_us']:7} {r['deepcopy_us']:12} {r['pair_us']:8} {r['states']:7} {r['pairs']:6}"
+            f"  {r['cached_lookahead_us']}"
+        )
+    if not args.no_cells:
         site = _site()
         print("\ncell                                                        cpu_s  wall_s  solved")
         for c in CELLS:

@@ -8,21 +8,18 @@ start of seconds.  ``gdir run-many`` pays that once for many cells::
 
 - Every id is checked before anything is computed: a bad id is one line naming it and what is
   wrong (exit 2, nothing computed).
-- A cell whose result is present under ``--results`` and current (:func:`gdir.key.stale_reason`,
-  the one staleness rule) is skipped; a missing, broken or stale one is computed.  The default
-  folder follows the options: ``results`` for the paper's fidelity and 100 runs, else
-  ``results-TAG`` (:func:`gdir.results.results_root`), never the canonical results.
-- Each cell computes in a process of its own, forked from this one (:func:`gdir.key.compute`):
-  it imports afresh what its cell runs, so its key is what ran for it, whatever cells came
-  before, and an edit of the sources between two cells is simply read by the next one.
+- A cell whose result is present under ``--results`` with the current code hash (and the same
+  cell record and fidelity) is skipped; a missing, broken or stale one is computed.
 - Each result is written atomically (:func:`gdir.results.write_json_atomic`) as soon as its cell
   finishes, so a kill (SIGKILL, ``scancel``, Ctrl-C) loses only the cell that was running; SIGTERM
   unwinds, so the write in progress removes its temporary file.
-- A cell that fails (an exception, a breach of the environment contract, a crash of its process,
-  sources that keep changing) is reported with its one line (and traceback where there is one)
-  and the others still run; the exit code is then 1, and ``--done`` is not written.  ``--done
-  PATH`` is written (atomically, the ids one per line) only when every cell is present: the
-  Snakemake rule ``shard`` uses it as its output.
+- A cell that raises is reported (its traceback on stderr) and the others still run; the exit
+  code is then 1, and ``--done`` is not written.  ``--done PATH`` is written (atomically, the ids
+  one per line) only when every cell is present: the Snakemake rule ``shard`` uses it as its output.
+- When the sources of a cell's modules change on disk while this process runs, it replaces
+  itself with a fresh one (:func:`gdir.compute.compute_or_restart`: ``os.execv``, the same
+  command line, fresh imports), which skips the cells already written and continues; sources
+  that keep changing stop it (exit 1).  :func:`_compute` is the one place that computes a cell.
 
 One JSON line per cell on stdout (``{"cell": ..., "status": "computed" | "present", ...}``), one
 summary line on stderr.
@@ -34,6 +31,7 @@ import json
 import signal
 import sys
 import time
+import traceback
 from pathlib import Path
 
 
@@ -70,20 +68,53 @@ def parse_ids(ids: list[str], runs: int | None):
 
 
 def stale_reason(path: Path, cell, fidelity) -> str | None:
-    """Why the result at ``path`` must be computed (None: present and current): :func:`gdir.key.stale_reason`."""
-    from gdir.key import stale_reason as reason
+    """Why the result at ``path`` must be computed (None: present and current)."""
+    from gdir.cell import code_hash
+    from gdir.evaluate import cell_record
+    from gdir.results import ResultError, load_result
 
-    return reason(path, cell, fidelity)
+    if not path.exists():
+        return "missing"
+    try:
+        doc = load_result(path, cell.id)
+    except ResultError as exc:
+        return f"unreadable: {exc}"
+    if doc["cell"] != cell_record(cell):
+        return f"another cell record ({doc['cell']})"
+    # PPO has no quirks: its sets record fidelity "paper" whatever was asked.
+    from gdir import protocols
+
+    if protocols.has_quirks(cell.family) and doc["fidelity"] != fidelity.name:
+        return f"fidelity {doc['fidelity']!r}, not {fidelity.name!r}"
+    recorded, current = doc["provenance"].get("code_hash"), code_hash(cell)
+    if recorded != current:
+        return f"code hash {recorded}, the code's is {current}"
+    return None
+
+
+def _compute(cell, fidelity, as_command: bool) -> dict:
+    """The one call that computes a cell: the document with provenance.
+
+    As a command, :func:`gdir.compute.compute_or_restart`: when the sources changed since they
+    were imported, the process replaces itself by a fresh one (same command line, fresh
+    imports), which skips the cells already written.  Called as a function (a test, another
+    program), there is no process of its own to replace: ``SourcesChanged`` reaches the caller.
+    """
+    from gdir import compute
+
+    if as_command:
+        return compute.compute_or_restart(cell, fidelity)
+    return compute.timed_compute_cell(cell, fidelity)
 
 
 def _stop(signum, _frame) -> None:
     raise SystemExit(128 + signum)
 
 
-def run_many(args, argv: list[str] | None = None) -> int:
-    from gdir import key
+def run_many(args, argv: list[str]) -> int:
+    from gdir.compute import SourcesChanged
     from gdir.fidelity import Fidelity
-    from gdir.results import remove_stale_temporaries, result_path, results_root, write_json_atomic
+    from gdir.results import remove_stale_temporaries, result_path, write_json_atomic
 
     try:
         ids = read_ids(args.cells, args.from_files)
@@ -104,16 +135,14 @@ def run_many(args, argv: list[str] | None = None) -> int:
     if errors:
         print(f"gdir: error: run-many: {len(errors)} bad cell id(s); nothing computed", file=sys.stderr)
         return 2
-    from gdir.cell import RUNS
-
-    root = Path(args.results or results_root(fidelity.name, args.runs or RUNS))
+    root = Path(args.results)
     try:
         root.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         print(f"gdir: error: --results {args.results!r}: cannot create ({exc.strerror or exc})", file=sys.stderr)
         return 2
 
-    key.prepare(every_module=True)  # compiled and hashed once here, run afresh in each cell's process
+    as_command = sys.argv[1:] == list(argv)  # run as `gdir run-many ...`, not called by a program
     previous = signal.signal(signal.SIGTERM, _stop)  # unwind, so a write in progress cleans up
     t0 = time.perf_counter()
     computed = present = 0
@@ -129,19 +158,18 @@ def run_many(args, argv: list[str] | None = None) -> int:
             remove_stale_temporaries(path)  # left by a run of this cell that was killed mid-write
             c0 = time.perf_counter()
             try:
-                doc = key.compute(cell, fidelity)
+                doc = _compute(cell, fidelity, as_command)
                 write_json_atomic(path, doc)
+            except SourcesChanged as exc:  # sources that keep changing: no cell can be computed now
+                print(f"gdir: error: run-many: {cell.id}: {exc}", file=sys.stderr)
+                return 1
             except KeyboardInterrupt:
                 print(f"run-many: interrupted while computing {cell.id}", file=sys.stderr)
                 return 130
-            except (key.ComputeFailed, key.SourcesChanged, OSError) as exc:  # this cell only
+            except Exception:  # noqa: BLE001 - one broken cell must not stop the others
                 failed.append(cell.id)
-                detail = getattr(exc, "detail", "")
-                if detail:
-                    print(detail, file=sys.stderr, end="")
-                message = str(exc) if isinstance(exc, key.ComputeFailed) else f"{cell.id}: {exc}"
-                print(f"gdir: error: {message} ({why})", file=sys.stderr)
-                print(json.dumps({"cell": cell.id, "status": "failed", "reason": why, "error": str(exc)}), flush=True)
+                print(f"gdir: error: {cell.id}: failed ({why})", file=sys.stderr)
+                traceback.print_exc(file=sys.stderr)
                 continue
             computed += 1
             line = {"cell": cell.id, "status": "computed", "reason": why, "seconds": round(time.perf_counter() - c0, 3)}

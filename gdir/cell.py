@@ -12,6 +12,24 @@ from dataclasses import dataclass
 from gdir import registry
 from gdir.envs import EnvIdError
 
+#: ``TABULAR_AGENTS``, ``GO_EXPLORE_AGENTS``, ``PPO_AGENTS``: the registered agents of each
+#: family in the paper's order, and ``AGENT_PATTERNS`` all of them (a parametrised agent as its
+#: pattern), read from the registry when first asked for (:func:`__getattr__`): importing this
+#: module imports no agent module, so that a cell imports only its own family's.
+_AGENT_LISTS = {
+    "TABULAR_AGENTS": lambda: registry.agent_names("tabular"),
+    "GO_EXPLORE_AGENTS": lambda: registry.agent_names("go-explore"),
+    "PPO_AGENTS": lambda: registry.agent_names("ppo"),
+    "AGENT_PATTERNS": lambda: registry.agent_names(parametrised=True),
+}
+
+
+def __getattr__(name: str):
+    if name in _AGENT_LISTS:
+        return _AGENT_LISTS[name]()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 REPLAYS = ("replay", "no-replay")
 RUNS = 100
 RANDOM_RANGES = (1, 5, 10, 20, 50)
@@ -111,3 +129,42 @@ def parse_cell(text: str, runs: int = RUNS) -> Cell:
         on = ", ".join(f.full_pattern for f in registry.env_families() if registry.applies(spec, f))
         raise CellError(f"agent {agent!r} runs on {kinds} environments only ({on}), not {env!r} ({family.kind})")
     return cell
+
+
+# --- code dependencies of a cell (what invalidates its cached result) ------------------------
+
+
+def cell_modules(cell: Cell) -> tuple[str, ...]:
+    """Source files (relative to their import root, e.g. ``gdir/envs/maze.py``) whose content a
+    cell's result depends on: the shared code its agent family runs, its env family's modules
+    (with the module declaring the family, where the agent family builds through the grammar),
+    the instance modules of an instance S >= 2, the agent family's modules.
+
+    Only the cell's own family records are read, never the list of registered families, so that
+    registering an environment leaves every existing cell's code hash as it was.
+    """
+    family, _, instance = registry.lookup_env(cell.env)
+    agents = registry.agent_family(cell.family)
+    env = tuple(registry.module_path(m) for m in family.modules)
+    if agents.grammar and family.grammar_module not in env:
+        env += (family.grammar_module,)
+    extra = tuple(registry.module_path(m) for m in family.instance_modules) if instance != 1 else ()
+    mods = tuple(registry.module_path(m) for m in (*agents.common, *env, *extra, *agents.modules))
+    return tuple(dict.fromkeys(mods))
+
+
+def code_hash(cell: Cell, root=None) -> str:
+    """SHA-256 (first 16 hex digits) of the modules a cell depends on."""
+    import hashlib
+    from pathlib import Path
+
+    base = Path(root) if root is not None else Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for rel in cell_modules(cell):
+        path = base / rel
+        if not path.exists():  # a plugin's module, outside this checkout
+            path = registry.source_file(rel)
+        h.update(rel.encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]

@@ -1,13 +1,11 @@
 """Command line: ``gdir run CELL``, ``gdir run-many CELL...``, ``gdir cells``, ``gdir table N``, ``gdir check``,
-``gdir frame``, ``gdir robustness``, ``gdir beyond``, ``gdir envs`` and ``gdir agents`` (what the registry knows),
-``gdir check-env ID`` (an environment against the contract).
+``gdir frame``, ``gdir robustness``, ``gdir beyond``, ``gdir envs`` and ``gdir agents`` (what the registry knows).
 
 Bad input exits with code 2 and one line naming the offending part and the valid choices; a
 result file that fails validation (:class:`gdir.results.ResultError`) exits with code 1 and one
 line naming the file and the broken field, never a traceback; so does ``gdir run`` when a
 module of the cell changed on disk while it computed (:class:`gdir.sources.SourcesChanged`:
-nothing is written), and when the cell's environment breaks the environment contract
-(:class:`gdir.envs.base.ContractError`, naming the env, the state and the rule: nothing is written).
+nothing is written).
 """
 
 from __future__ import annotations
@@ -28,12 +26,6 @@ def _fail(message: str) -> int:
     return 2
 
 
-def _fail_compute(message: str) -> int:
-    """A cell that could not be computed: one line, exit 1, nothing written."""
-    print(f"gdir: error: {message}", file=sys.stderr)
-    return 1
-
-
 def cmd_run(args) -> int:
     from gdir.experiments import CellError, parse_cell
     from gdir.fidelity import Fidelity
@@ -52,11 +44,10 @@ def cmd_run(args) -> int:
     import os
     from pathlib import Path
 
-    from gdir import key
-    from gdir.results import SUMMARY_KEYS, remove_stale_temporaries, result_path, results_root, write_json_atomic
+    from gdir.compute import timed_compute_cell
+    from gdir.results import SUMMARY_KEYS, remove_stale_temporaries, result_path, write_json_atomic
 
-    # Another fidelity or run count never lands on the canonical result: its own folder, as the workflow's.
-    out = args.out or str(result_path(results_root(fidelity.name, cell.runs), cell.id))
+    out = args.out or str(result_path("results", cell.id))
     if out != "-":  # fail before hours of work, not after
         parent = Path(out).parent
         try:
@@ -66,12 +57,7 @@ def cmd_run(args) -> int:
         if not os.access(parent, os.W_OK) or Path(out).is_dir():
             return _fail(f"--out {out!r}: not a writable file path")
         remove_stale_temporaries(out)  # left by a run of this cell that was killed mid-write
-    try:
-        doc = key.compute(cell, fidelity)
-    except key.ComputeFailed as exc:
-        if exc.detail:
-            print(exc.detail, file=sys.stderr, end="")
-        return _fail_compute(str(exc))
+    doc = timed_compute_cell(cell, fidelity)
     if out != "-":
         try:
             write_json_atomic(out, doc)
@@ -115,46 +101,18 @@ def cmd_envs(args) -> int:
     for f in families:
         inst = f"-{f.instance.letter}S: {f.instance.varies}" if f.instance else "one"
         print(f"{f.name}\t{f.full_pattern}\t{f.kind}\t{inst}\t{f.source}")
-    _warn_broken()
     return 0
 
 
 def cmd_agents(args) -> int:
-    """List the registered agents (the paper's, then the plugins'): family, label, kinds, replay, GDIR twin."""
+    """List the registered agents: family, label, kinds of environment, replay, GDIR twin."""
     from gdir import registry
 
-    registry.load_plugins()
-    print("agent\tfamily\tlabel\tapplies to\treplay\tgdir twin\tsource")
+    print("agent\tfamily\tlabel\tapplies to\treplay\tgdir twin")
     for a in registry.agents():
         twin = a.gdir_twin or ""
-        print(
-            f"{a.name}\t{a.family}\t{a.label}\t{','.join(a.applies_to)}\t{'yes' if a.replay else 'no'}\t{twin}"
-            f"\t{a.source}"
-        )
-    _warn_broken()
+        print(f"{a.name}\t{a.family}\t{a.label}\t{','.join(a.applies_to)}\t{'yes' if a.replay else 'no'}\t{twin}")
     return 0
-
-
-def _warn_broken() -> None:
-    """One line on stderr per plugin that failed to load (the listing shows every other one)."""
-    from gdir import registry
-
-    for why in registry.broken_plugins().values():
-        print(f"gdir: warning: {why}", file=sys.stderr)
-
-
-def cmd_check_env(args) -> int:
-    """Walk an environment against the contract (gdir/check_env.py): one line per breach."""
-    from gdir import registry
-    from gdir.check_env import main as check_env_main
-
-    if args.states < 1:
-        return _fail(f"--states must be >= 1, got {args.states}")
-    try:
-        registry.lookup_env(args.env)
-    except (registry.EnvIdError, registry.RegistryError) as exc:
-        return _fail(str(exc))
-    return check_env_main(args)
 
 
 def cmd_table(args) -> int:
@@ -194,10 +152,9 @@ def cmd_frame(args) -> int:
 
 def cmd_verify(args) -> int:
     """Recompute cells from scratch and compare with their cached JSON (provenance aside)."""
-    from gdir import key
+    from gdir.cell import code_hash
     from gdir.compute import compute_cell
     from gdir.experiments import CellError, all_cells, parse_cell, verification_sample
-    from gdir.fidelity import PAPER
     from gdir.results import ResultError, load_result, result_path
 
     try:
@@ -221,12 +178,12 @@ def cmd_verify(args) -> int:
     for cell in all_cells():
         path = result_path(args.results, cell.id)
         if path.exists():
-            why = key.stale_reason(path, cell, PAPER)
-            if why is not None:
-                stale.append((cell.id, why))
-    print(f"verified {len(cells)} cells, {bad} differ; {len(stale)} cached results are stale")
-    for cid, why in stale[:20]:
-        print(f"  stale: {cid} ({why})")
+            recorded = load_result(path, cell.id).get("provenance", {}).get("code_hash")
+            if recorded is not None and recorded != code_hash(cell):
+                stale.append(cell.id)
+    print(f"verified {len(cells)} cells, {bad} differ; {len(stale)} cached results record another code hash")
+    for cid in stale[:20]:
+        print(f"  stale code hash: {cid}")
     return 1 if bad else 0
 
 
@@ -297,38 +254,10 @@ def cmd_beyond(args) -> int:
         return _fail(str(exc))
 
 
-def cmd_guides(args) -> int:
-    """How good must the guide be? guides.md, .tex and the figure (gdir/guide_study.py)."""
-    from gdir import guide_study as gs
-    from gdir.guides import GuideError
-
-    limits = dict(args.limit)
-    try:
-        if args.cells:
-            for cell in gs.grid_cells(args.env, args.guide or gs.GUIDES, args.seeds, args.instances, limits):
-                print(cell.id)
-            return 0
-        gs.render(
-            args.results,
-            args.env,
-            args.guide or gs.GUIDES,
-            args.seeds,
-            args.instances,
-            limits,
-            md=args.out_md,
-            tex=args.out_tex,
-            png=args.png,
-            pdf=args.pdf,
-        )
-    except (gs.GuideStudyError, GuideError) as exc:
-        return _fail(str(exc))
-    return 0
-
-
 def main(argv: list[str] | None = None) -> int:
     from gdir import sources
 
-    sources.watch_plugins()  # a plugin's modules are recorded when the registry imports them
+    sources.watch_plugins()  # a plugin environment's cells hash the bytes of its modules that ran
     parser = _Parser(prog="gdir", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -349,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
         metavar="FILE",
         help="a file of cell ids, one per line (# comments); may repeat",
     )
-    p.add_argument("--results", default=None, help="results folder (default results, or results-TAG for other options)")
+    p.add_argument("--results", default="results", help="results folder (default results)")
     p.add_argument("--fidelity", default="paper", help="paper (default), clean, or paper-without:QUIRK[,QUIRK]")
     p.add_argument("--runs", type=int, default=None, help="runs per cell (default 100)")
     p.add_argument("--done", help="when every cell is present, write their ids here (atomically)")
@@ -370,13 +299,8 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("envs", help="list the environment families (the paper's and the gdir.envs plugins')")
     p.set_defaults(func=cmd_envs)
 
-    p = sub.add_parser("agents", help="list the agents (family, label, kinds, replay, GDIR twin, source)")
+    p = sub.add_parser("agents", help="list the agents (family, label, kinds, replay, GDIR twin)")
     p.set_defaults(func=cmd_agents)
-
-    p = sub.add_parser("check-env", help="walk an environment against the environment contract (one line per breach)")
-    p.add_argument("env", help="an env id, e.g. walled-maze-10 or a plugin's")
-    p.add_argument("--states", type=int, default=10_000, help="states walked breadth first from the start (10000)")
-    p.set_defaults(func=cmd_check_env)
 
     p = sub.add_parser("table", help="render one table from results/")
     p.add_argument("number", type=int)
@@ -445,27 +369,6 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--pdf", help="write the figure here (PDF)")
     p.set_defaults(func=cmd_beyond)
 
-    p = sub.add_parser("guides", help="how good must the guide be? GDIR under other guides: tables and figure (rliable)")
-    p.add_argument("--env", action="append", default=[], help="an env id of the study (repeat)")
-    p.add_argument("--guide", action="append", default=[], help="a guide id (repeat; default: the study's)")
-    p.add_argument("--results", default="results")
-    p.add_argument("--seeds", type=int, default=20, help="trials 0..SEEDS")
-    p.add_argument("--instances", type=int, default=20, help="instances 2..INSTANCES+1")
-    p.add_argument(
-        "--limit",
-        action="append",
-        default=[],
-        type=_beyond_limit,
-        metavar="ENV=SxI",
-        help="cap ENV's seeds at S and instances at I (repeat; config guides_limits)",
-    )
-    p.add_argument("--cells", action="store_true", help="print the grid's cell ids instead")
-    p.add_argument("--out-md", default="paper_tables/guides.md")
-    p.add_argument("--out-tex", default="paper_tables/guides.tex")
-    p.add_argument("--png", help="write the figure here (PNG)")
-    p.add_argument("--pdf", help="write the figure here (PDF)")
-    p.set_defaults(func=cmd_guides)
-
     p = sub.add_parser("verify", help="recompute cells and compare with the cached results")
     p.add_argument("cells", nargs="*", help="cell ids (default: a fixed sample covering every env and agent)")
     p.add_argument("--results", default="results")
@@ -473,13 +376,12 @@ def main(argv: list[str] | None = None) -> int:
 
     args = parser.parse_args(argv)
     args.argv = sys.argv[1:] if argv is None else list(argv)
-    from gdir.envs.base import ContractError
     from gdir.results import ResultError
     from gdir.sources import SourcesChanged
 
     try:
         return args.func(args)
-    except (ResultError, SourcesChanged, ContractError) as exc:
+    except (ResultError, SourcesChanged) as exc:
         print(f"gdir: error: {exc}", file=sys.stderr)
         return 1
 

@@ -18,6 +18,8 @@ from gdir.cell import (  # noqa: F401  (re-exported)
     CellError,
     agent_has_replay,
     cell_id,
+    cell_modules,
+    code_hash,
     parse_cell,
     validate_agent,
 )
@@ -163,30 +165,18 @@ def agent_rows(env: str, replay: bool) -> list[tuple[str, Cell]]:
     """``(row label, cell)`` of a per-agent table of ``env``: with ``replay``, every agent of
     :data:`TABLE_AGENTS` that applies to the environment (replay where the agent has it), else
     the agents that have replay, without it.  Tables 8-38 for the paper's environments."""
-    return [(registry.agent_label(c.agent), c) for c in agent_cells(env, replay)]
-
-
-def agent_cells(env: str, replay: bool) -> list[Cell]:
-    """The cells of :func:`agent_rows`, without their labels: listing the grid reads no label
-    (:mod:`gdir.presentation` is for the renderers)."""
     family = registry.lookup_env(env)[0]
-    cells = []
+    rows = []
     for agent in TABLE_AGENTS:
         spec = registry.agent(agent)
+        label = registry.agent_label(agent)
         if not registry.applies(spec, family):
             continue
         if spec.replay:
-            cells.append(Cell(env, agent, replay))
+            rows.append((label, Cell(env, agent, replay)))
         elif replay:
-            cells.append(Cell(env, agent, False))
-    return cells
-
-
-def _cells_of(table: int) -> list[Cell]:
-    """The cells of :func:`table_rows`, without their labels."""
-    if table in AGENT_TABLES:
-        return agent_cells(*AGENT_TABLES[table])
-    return [c for _, c in table_rows(table)]
+            rows.append((label, Cell(env, agent, False)))
+    return rows
 
 
 def table_rows(table: int) -> list[tuple[str, Cell]]:
@@ -203,18 +193,18 @@ def table_rows(table: int) -> list[tuple[str, Cell]]:
 
 def discrete_cells() -> list[Cell]:
     """Every cell of Tables 8-29 (the paper's discrete grid), each once."""
-    return _unique(c for t in sorted(AGENT_TABLES) if t <= 29 for c in _cells_of(t)) + _unique(
-        c for t in sorted(RANDOM_TABLES) for c in _cells_of(t)
+    return _unique(c for t in sorted(AGENT_TABLES) if t <= 29 for _, c in table_rows(t)) + _unique(
+        c for t in sorted(RANDOM_TABLES) for _, c in table_rows(t)
     )
 
 
 def continuous_cells() -> list[Cell]:
     """Every non-PPO cell of Tables 30-35, 37 and 38."""
-    return _unique(c for t in sorted(AGENT_TABLES) if t >= 30 for c in _cells_of(t))
+    return _unique(c for t in sorted(AGENT_TABLES) if t >= 30 for _, c in table_rows(t))
 
 
 def ppo_cells() -> list[Cell]:
-    return _unique(c for t in sorted(PPO_TABLES) for c in _cells_of(t))
+    return _unique(c for t in sorted(PPO_TABLES) for _, c in table_rows(t))
 
 
 def all_cells() -> list[Cell]:
@@ -235,10 +225,10 @@ def table_cells(table: int) -> list[Cell]:
         5: [16, 19],
     }
     if table in derived:
-        return _unique(c for t in derived[table] for c in _cells_of(t))
+        return _unique(c for t in derived[table] for _, c in table_rows(t))
     if table in (6, 7):
         return []
-    return _cells_of(table)
+    return [c for _, c in table_rows(table)]
 
 
 def _unique(cells) -> list[Cell]:

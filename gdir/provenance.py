@@ -19,7 +19,7 @@ def _git(*args: str) -> str | None:
             cwd=Path(gdir.__file__).resolve().parent,
             capture_output=True,
             text=True,
-            timeout=30,
+            timeout=5,
         )
     except (OSError, subprocess.SubprocessError):
         return None
@@ -49,37 +49,20 @@ def _machine() -> dict:
             machine["torch_cpu_capability"] = torch.backends.cpu.get_cpu_capability()
         except (AttributeError, RuntimeError):
             machine["torch_cpu_capability"] = None
-        pin = getattr(sys.modules.get("gdir.agents.ppo"), "KERNEL_PIN", None)
-        if pin is not None:
-            machine["torch_pin"] = dict(pin)
-            machine["torch_threads"] = torch.get_num_threads()
     return machine
 
 
-def repository() -> dict:
-    """The checkout's commit, and whether its code (``gdir/``) differs from it: asked once per
-    process that computes many cells (``git status`` over a tree of thousands of results costs
-    half a second of I/O; gdir.key.prepare passes it on to every cell's process)."""
-    status = _git("status", "--porcelain", "--untracked-files=no", "--", ".")
-    return {"git_commit": _git("rev-parse", "HEAD"), "git_dirty": bool(status) if status is not None else None}
-
-
-def provenance(wall_seconds: float, cpu_seconds: float, key: dict | None = None, repo: dict | None = None) -> dict:
-    """The provenance block: gdir, git, Python, the third-party versions of the key (every
-    distribution the cell's code imports, minigrid included; else the usual few), the machine."""
+def provenance(wall_seconds: float, cpu_seconds: float) -> dict:
     versions = {"python": platform.python_version()}
-    if key is not None:
-        versions.update(key.get("distributions", {}))
-    else:
-        for name in ("numpy", "gymnasium", "stable_baselines3", "torch"):
-            mod = sys.modules.get(name)
-            if mod is not None:
-                versions[name] = getattr(mod, "__version__", "?")
-    repo = repo if repo is not None else repository()
+    for name in ("numpy", "gymnasium", "stable_baselines3", "torch"):
+        mod = sys.modules.get(name)
+        if mod is not None:
+            versions[name] = getattr(mod, "__version__", "?")
+    status = _git("status", "--porcelain", "--", ".")
     return {
         "gdir_version": gdir.__version__,
-        "git_commit": repo["git_commit"],
-        "git_dirty": repo["git_dirty"],
+        "git_commit": _git("rev-parse", "HEAD"),
+        "git_dirty": bool(status) if status is not None else None,
         "versions": versions,
         "platform": platform.platform(),
         "machine": _machine(),

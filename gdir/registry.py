@@ -10,40 +10,19 @@ next to the code they describe:
 - an :class:`AgentSpec` and its :class:`AgentFamily` in the agent modules
   (``gdir/agents/tabular.py``, ``go_explore.py``; PPO in ``gdir/agents/ppo_family.py``).
 
-How a record is shown is not declared there: labels, short labels, colours, accents, the
-paper's order, titles and the words of Tables 6-7 of gdir's records (the paper's and the
-plugins shipped in ``gdir/envs/``) live in one data module, :mod:`gdir.presentation`, which no
-cell's computation imports (a result's key is what its computation loads, :mod:`gdir.key`), so
-a relabel stales nothing.  The records' presentation attributes (:data:`PRESENTED`) read it on
-first access.  The rule for a record's presentation value: the value the record was built with
-if it is not None (a user's plugin passes its labels in its records, as before), else the one
-:mod:`gdir.presentation` gives for the record's name, else a default (the name for a label,
-after the paper's for the order, none for the rest).
-
 A user's package registers more environments through the entry-point group ``gdir.envs``
 (``[project.entry-points."gdir.envs"]`` in its ``pyproject.toml``, value ``"pkg.module:func"``
-or ``"pkg.module"``), and more agents through ``gdir.agents``: the entry point is loaded the
-first time a lookup meets a name that no registered record knows, so listing or running the
-paper's environments never imports a plugin.  An entry point is named after what it registers:
-every env family of a ``gdir.envs`` entry point, and every agent of a ``gdir.agents`` one, has a
-name that the entry point's name begins (at a hyphen: ``minigrid`` registers
-``minigrid-doorkey``), so that a lookup loads that plugin and no other.  Callables in a record
-(``parse``, ``build``, ...) may be given as ``"module:attr"`` strings, imported on first use,
-the way gymnasium's ``EnvSpec.entry_point`` works.
+or ``"pkg.module"``): the entry point is loaded the first time a lookup meets a name that no
+registered record knows, so listing or running the paper's environments never imports a
+plugin.  Callables in a record (``parse``, ``build``, ...) may be given as ``"module:attr"``
+strings, imported on first use, the way gymnasium's ``EnvSpec.entry_point`` works.
 
 A lookup of an unknown name fails with :class:`RegistryError` (an unknown env id with
 :class:`EnvIdError`): one line, the closest valid names, never a default.
-
-Plugins fail one at a time: an entry point that cannot be loaded (its module does not import,
-its registration raises, a record it registers is malformed or misnamed) registers nothing and
-is remembered as broken (:func:`broken_plugins`); every other family and agent stays usable.  A
-lookup of a name that a broken plugin's entry point begins fails with that plugin's error; a
-lookup that finds nothing names the broken plugins in a note after the closest names.
 """
 
 from __future__ import annotations
 
-import copy
 import difflib
 import importlib
 import importlib.util
@@ -55,15 +34,11 @@ from typing import Any
 
 #: Entry-point group of environment plugins.
 ENTRY_POINT_GROUP = "gdir.envs"
-#: Entry-point group of agent plugins.
-AGENT_ENTRY_POINT_GROUP = "gdir.agents"
-#: The entry-point groups the registry loads, with the table whose names each one's entry point begins.
-PLUGIN_GROUPS = (ENTRY_POINT_GROUP, AGENT_ENTRY_POINT_GROUP)
 #: Environment kinds: the cell grammar and the agents' ``applies_to`` use them.
 KINDS = ("discrete", "continuous")
 #: Where the paper's records are declared.  A lookup imports only the module that declares the
 #: name it looks up, so that a cell's computation imports the modules of its own families and no
-#: other (``tests/test_registry.py``).  An env id begins with its family's name (``walled-maze``
+#: other (``tests/test_sources.py``).  An env id begins with its family's name (``walled-maze``
 #: for ``walled-maze-10``); an agent key ending in ``-`` is the prefix of a parametrised agent.
 BUILTIN_ENVS = {
     "unwalled-maze": "gdir.envs.maze",
@@ -91,6 +66,20 @@ BUILTIN_AGENTS = {
     ),
     "gdir.agents.ppo_family": ("ppo-discrete", "ppo-continuous"),
 }
+#: The shared code of Algorithm 4 (the evaluation protocol and the cell grammar): part of the
+#: code hash of every cell whose agent family runs it (tabular and Go-Explore; not PPO).
+ALGORITHM4_MODULES = (
+    "gdir/__init__.py",
+    "gdir/rng.py",
+    "gdir/fidelity.py",
+    "gdir/intrinsic.py",
+    "gdir/evaluate.py",
+    "gdir/summary.py",
+    "gdir/cell.py",
+    "gdir/registry.py",
+    "gdir/envs/__init__.py",
+    "gdir/envs/base.py",
+)
 #: An env id is a path component of ``results/``: lowercase letters, digits, hyphens.
 ENV_ID = re.compile(r"[a-z0-9]+(?:-[a-z0-9]+)*")
 
@@ -121,9 +110,11 @@ def _call(ref, *args):
 
 
 def module_path(module: str) -> str:
-    """The path of a module below its import root: ``gdir.envs.maze`` -> ``gdir/envs/maze.py``
-    (a package module gives ``.../__init__.py``); a string that already ends in ``.py`` is
-    returned as it is."""
+    """The path of a module below its import root: ``gdir.envs.maze`` -> ``gdir/envs/maze.py``.
+
+    The form of :func:`gdir.cell.cell_modules` (a package module gives ``.../__init__.py``); a
+    string that already ends in ``.py`` is returned as it is.
+    """
     if module.endswith(".py"):
         return module
     spec = importlib.util.find_spec(module)
@@ -132,77 +123,22 @@ def module_path(module: str) -> str:
     return module.replace(".", "/") + ".py"
 
 
-# --- presentation: read from gdir.presentation on first access ------------------------------------
+def source_file(path: str):
+    """The file of a module path (``byo_pkg/envs.py``) on ``sys.path``, without importing it."""
+    from pathlib import Path
 
-#: The presentation attributes of each record class, with the default where neither the record
-#: nor :mod:`gdir.presentation` gives one.
-PRESENTED: dict[str, dict[str, Any]] = {
-    "EnvFamily": {"label": None, "gdir": "", "order": None, "env_label": None, "env_title": None},
-    "InstanceSuffix": {"varies": ""},
-    "AgentFamily": {"label": None, "order": 0},
-    "AgentSpec": {"label": None, "colour": "k", "order": 1000, "short_label": None, "accent": None},
-}
-
-
-def _presentation(record) -> dict:
-    """The :mod:`gdir.presentation` entry of a record (imported here, on first use)."""
-    from gdir import presentation
-
-    kind = type(record).__name__
-    if kind == "InstanceSuffix":
-        entry = presentation.ENV_FAMILIES.get(record.family or "", {})
-        return {"varies": entry["instance"]} if "instance" in entry else {}
-    table = {"EnvFamily": presentation.ENV_FAMILIES, "AgentFamily": presentation.AGENT_FAMILIES}
-    return table.get(kind, presentation.AGENTS).get(record.name, {})
-
-
-class _Shown:
-    """A presentation attribute: the record's own value (``vars(record)``) unless None, else
-    :mod:`gdir.presentation`'s, else the default of :data:`PRESENTED` (a label: the name)."""
-
-    def __init__(self, name: str, default) -> None:
-        self.name, self.default = name, default
-
-    def __get__(self, record, owner=None):
-        if record is None:
-            return None  # the dataclass default of the field
-        value = record.__dict__.get(self.name)
-        if value is None:
-            value = _presentation(record).get(self.name)
-        if value is None:
-            value = record.name if self.name == "label" else self.default
-        return value
-
-    def __set__(self, record, value) -> None:
-        record.__dict__[self.name] = value
-
-
-class _Record:
-    """Equality, hash and repr over the values a record was built with (``vars``), so that
-    registering, comparing or printing a record never reads :mod:`gdir.presentation`."""
-
-    def __eq__(self, other) -> bool:
-        return type(self) is type(other) and vars(self) == vars(other)
-
-    def __hash__(self) -> int:
-        return hash((type(self).__name__, tuple(sorted((k, repr(v)) for k, v in vars(self).items()))))
-
-    def __repr__(self) -> str:
-        return f"{type(self).__name__}({', '.join(f'{k}={v!r}' for k, v in vars(self).items())})"
-
-
-def _install(cls):
-    for name, default in PRESENTED[cls.__name__].items():
-        setattr(cls, name, _Shown(name, default))
-    return cls
+    module = path.removesuffix(".py").removesuffix("/__init__").replace("/", ".")
+    spec = importlib.util.find_spec(module)
+    if spec is None or spec.origin is None:
+        raise RegistryError(f"module {module!r} (of {path!r}) is not importable")
+    return Path(spec.origin)
 
 
 # --- records ---------------------------------------------------------------------------------
 
 
-@_install
-@dataclass(frozen=True, eq=False, repr=False)
-class InstanceSuffix(_Record):
+@dataclass(frozen=True)
+class InstanceSuffix:
     """What an env id's instance suffix ``-{letter}S`` varies (the robustness study).
 
     Instance 1 is the plain id (the paper's own); ``S >= 2`` names another.
@@ -210,29 +146,21 @@ class InstanceSuffix(_Record):
 
     letter: str
     """One lowercase letter: ``l`` (layout), ``s`` (start state), ..."""
-    varies: str | None = None
-    """What instance S changes, in words (rendered in documentation and listings); presented
-    (:data:`PRESENTED`): None reads the family's ``instance`` in :mod:`gdir.presentation`."""
+    varies: str
+    """What instance S changes, in words (rendered in documentation and listings)."""
     check_reachable: bool = False
     """Skip instances whose goal cannot be reached from the start (breadth first search over the
     environment's graph): for drawn layouts that can wall the goal in."""
-    family: str | None = None
-    """The family whose suffix this is (set by its :class:`EnvFamily`; :attr:`varies` reads it)."""
 
 
-@_install
-@dataclass(frozen=True, eq=False, repr=False)
-class EnvFamily(_Record):
+@dataclass(frozen=True)
+class EnvFamily:
     """An environment family of the cell grammar: its ids, how to build one, how to name it.
 
     ``parse(env_id)`` returns the id's parameters (a tuple) when the id is of this family, None
     when it is not, and raises :class:`EnvIdError` (naming the id) when it is of this family but
     invalid.  ``build(params, instance)`` returns a new environment (the contract of
     :mod:`gdir.envs.base`).  Either may be a ``"module:attr"`` string.
-
-    ``label``, ``gdir``, ``order``, ``env_label`` and ``env_title`` are presented
-    (:data:`PRESENTED`): given as None (the paper's records), they are read from
-    :mod:`gdir.presentation` on first access; a plugin may pass them.
     """
 
     name: str
@@ -245,18 +173,19 @@ class EnvFamily(_Record):
     """``(params, instance) -> environment``; instance 1 is the plain id."""
     kind: str
     """``discrete`` (a :class:`gdir.envs.base.Graph`) or ``continuous``."""
-    label: str | None = None
-    """The family's name in the paper's words: ``Walled Maze``, ``Towers of Hanoi`` (default: the name)."""
-    gdir: str | None = None
+    label: str
+    """The family's name in the paper's words: ``Walled Maze``, ``Towers of Hanoi``."""
+    gdir: str
     """The goal-directed intrinsic reward (GDIR) of the family, in words (Tables 6 and 7)."""
-    modules: tuple[str, ...] = ()
-    """The modules (``gdir/envs/maze.py`` or ``gdir.envs.maze``) whose metadata Tables 6 and 7
-    print for the family (the spec tables' inputs).  A cell's key is not declared: it is what
-    its computation loads (:mod:`gdir.key`)."""
+    modules: tuple[str, ...]
+    """The modules (``gdir/envs/maze.py`` or ``gdir.envs.maze``) an environment of the family runs:
+    with the agent's and the shared evaluation code they make a cell's code hash."""
     order: int | None = None
     """Position in the paper's environment order (Tables 8-38); None: after the paper's, by name."""
     instance: InstanceSuffix | None = None
     """The instance suffix, or None: one instance (fixed structure and start)."""
+    instance_modules: tuple[str, ...] = ()
+    """Modules that only instances S >= 2 run (added to those cells' code hash)."""
     env_label: Callable[[tuple], str] | str | None = None
     """``params -> str``: an environment's name in figures (``Walled Maze 100x100``); default:
     the label and the id's parameters."""
@@ -281,10 +210,6 @@ class EnvFamily(_Record):
             raise RegistryError(f"env family {self.name!r}: kind {self.kind!r}; valid: {', '.join(KINDS)}")
         if self.instance is not None and not re.fullmatch(r"[a-z]", self.instance.letter):
             raise RegistryError(f"env family {self.name!r}: instance letter must be one lowercase letter")
-        if self.instance is not None and self.instance.family is None:
-            own = copy.copy(self.instance)
-            object.__setattr__(own, "family", self.name)
-            object.__setattr__(self, "instance", own)
 
     @property
     def full_pattern(self) -> str:
@@ -324,49 +249,41 @@ class EnvFamily(_Record):
         return tuple(params) if self.sort_key is None else tuple(_call(self.sort_key, params))
 
 
-@_install
-@dataclass(frozen=True, eq=False, repr=False)
-class AgentFamily(_Record):
-    """An agent family: how its cells are computed.
-
-    ``label`` and ``order`` are presented (:data:`PRESENTED`, :mod:`gdir.presentation`).
-    """
+@dataclass(frozen=True)
+class AgentFamily:
+    """An agent family: the protocol and the code its cells run (the code hash)."""
 
     name: str
     """``tabular``, ``go-explore`` or ``ppo``."""
-    label: str | None = None
+    label: str
     """In words: ``Tabular``, ``Go-Explore``, ``PPO``."""
-    compute: Callable[[Any], dict] | str | None = None
-    """``cell -> result document`` for a family with a protocol of its own (PPO's first-solve
-    sets; a ``"module:attr"`` string imported on first use), or None: Algorithm 4."""
-    quirks: bool = True
-    """Whether the fidelity (the paper's quirks) applies; a family without quirks records
-    fidelity ``paper`` whatever is asked."""
-    order: int | None = None
+    modules: tuple[str, ...]
+    """The family's own modules (module paths or dotted names)."""
+    common: tuple[str, ...]
+    """The shared evaluation code its cells run (Algorithm 4, the summary, ...)."""
+    grammar: bool = True
+    """Whether the cells' code hash covers the module that declares the env family (its parse and
+    build).  False for PPO: those sets hash only the PPO protocol, the environment and the
+    summary, so that hours of CPU are not thrown away for an edit that cannot change them."""
+    order: int = 0
     source: str = ""
 
 
-@_install
-@dataclass(frozen=True, eq=False, repr=False)
-class AgentSpec(_Record):
-    """An agent of the cell grammar: its family, its names, its colour and its twins.
-
-    ``label``, ``colour``, ``order``, ``short_label`` and ``accent`` are presented
-    (:data:`PRESENTED`): given as None (the paper's records), they are read from
-    :mod:`gdir.presentation` on first access; a plugin may pass them.
-    """
+@dataclass(frozen=True)
+class AgentSpec:
+    """An agent of the cell grammar: its family, its names, its colour and its twins."""
 
     name: str
     """Agent id (``explore-count-gdir``), or for a parametrised agent the id pattern in words
     (``explore-count-random-R``)."""
     family: str
     """The :class:`AgentFamily` name."""
-    label: str | None = None
+    label: str
     """The paper's row label (``Go-Explore-Count GDIR``, ``PPO (Discretized State)``); for a
     parametrised agent a format string over its parameters (``Explore-Count random [-{R},0]``)."""
-    colour: str | None = None
+    colour: str
     """Matplotlib colour of the agent in every figure; a GDIR agent shares its twin's hue."""
-    order: int | None = None
+    order: int
     """Position in the paper's agent order (the rows of Tables 8-19, then the rest)."""
     applies_to: tuple[str, ...] = KINDS
     """The environment kinds the agent runs on."""
@@ -410,10 +327,7 @@ _AGENT_FAMILIES: dict[str, AgentFamily] = {}
 _AGENTS: dict[str, AgentSpec] = {}
 _STATE: dict = {"builtin": False, "plugins": False, "loading": None}
 _IMPORTED: set[str] = set()
-#: Entry points tried so far: their names (``gdir.agents:NAME`` for an agent plugin's).
 _LOADED_PLUGINS: set[str] = set()
-#: The same key -> ``(group, entry point name, the one line that says why it failed to load)``.
-_BROKEN: dict[str, tuple[str, str, str]] = {}
 
 
 def _import(module: str) -> None:
@@ -454,93 +368,51 @@ def _import_agent_module(name: str) -> None:
             _import(module)
 
 
-@lru_cache(maxsize=len(PLUGIN_GROUPS))
-def _entry_points(group: str = ENTRY_POINT_GROUP) -> tuple:
+@lru_cache(maxsize=1)
+def _entry_points() -> tuple:
     from importlib.metadata import entry_points
 
-    return tuple(sorted(entry_points(group=group), key=lambda ep: ep.name))
+    return tuple(sorted(entry_points(group=ENTRY_POINT_GROUP), key=lambda ep: ep.name))
 
 
-def _one_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return text[0] if isinstance(exc, RegistryError) else f"{type(exc).__name__}: {text[0] if text else ''}".rstrip()
-
-
-def _load_plugin(ep) -> bool:
-    """Load one entry point (once); False when it is broken (:func:`broken_plugins` says why).
-
-    A plugin that fails registers nothing: the records it registered before failing are removed.
-    """
-    group = getattr(ep, "group", None) or ENTRY_POINT_GROUP
-    key = ep.name if group == ENTRY_POINT_GROUP else f"{group}:{ep.name}"
-    if key in _LOADED_PLUGINS:
-        return key not in _BROKEN
-    _LOADED_PLUGINS.add(key)
-    tables = (_ENVS, _AGENT_FAMILIES, _AGENTS)
-    had = [set(t) for t in tables]
+def _load_plugin(ep) -> None:
+    if ep.name in _LOADED_PLUGINS:
+        return
+    _LOADED_PLUGINS.add(ep.name)
     before, _STATE["loading"] = _STATE["loading"], f"plugin {ep.name} ({ep.value})"
     try:
         obj = ep.load()
         if callable(obj):
             obj()
-        own = _ENVS if group == ENTRY_POINT_GROUP else _AGENTS
-        what = "env family" if group == ENTRY_POINT_GROUP else "agent"
-        for name in sorted(set(own) - had[tables.index(own)]):
-            if not _prefixes(name, ep.name):
-                raise RegistryError(
-                    f"it registers {what} {name!r}, whose name does not begin with the entry point's name "
-                    f"{ep.name!r}: name the entry point after the {what} (or the prefix its names share)"
-                )
+    except RegistryError:
+        raise
     except Exception as exc:
-        for table, names in zip(tables, had):
-            for name in set(table) - names:
-                del table[name]
-        _clear_caches()
-        why = f"plugin {ep.name!r} = {ep.value!r} (group {group}) failed to load: {_one_line(exc)}"
-        _BROKEN[key] = (group, ep.name, why)
-        return False
+        raise RegistryError(
+            f"entry point {ep.name!r} = {ep.value!r} of group {ENTRY_POINT_GROUP!r} failed to load: "
+            f"{type(exc).__name__}: {exc}"
+        ) from exc
     finally:
         _STATE["loading"] = before
-    return True
 
 
-def broken_plugins() -> dict[str, str]:
-    """``{entry point name: why it failed to load}`` of the plugins tried so far that are broken."""
-    return {name: why for _, name, why in sorted(_BROKEN.values())}
-
-
-def _broken_for(name: str, group: str) -> str | None:
-    """The error of a broken entry point of ``group`` whose name begins ``name``, if any."""
-    for g, ep_name, why in sorted(_BROKEN.values()):
-        if g == group and _prefixes(name, ep_name):
-            return why
-    return None
-
-
-def _broken_note() -> str:
-    """`` (note: plugin 'x' ... failed to load: ...)`` naming every broken plugin, or ``""``."""
-    if not _BROKEN:
-        return ""
-    return " (note: " + "; ".join(why for *_, why in sorted(_BROKEN.values())) + ")"
-
-
-def _load_plugins_for(name: str, group: str = ENTRY_POINT_GROUP) -> None:
-    """Load the entry points of ``group`` whose name begins ``name`` (a plugin names its entry
-    point after its family or agent, or after the prefix their names share)."""
-    for ep in _entry_points(group):
-        if _prefixes(name, ep.name):
+def _load_plugins_for(env_id: str) -> None:
+    """Load the entry points whose name begins ``env_id`` (a plugin names its entry point after
+    its family, or after the prefix its families share)."""
+    for ep in _entry_points():
+        if _prefixes(env_id, ep.name):
             _load_plugin(ep)
 
 
 def load_plugins() -> list[str]:
-    """Load every entry point of ``gdir.envs`` and ``gdir.agents`` once (idempotent); the names
-    of those that loaded (:func:`broken_plugins`: the others, and why).
+    """Load every entry point of ``gdir.envs`` once (idempotent); their names.
 
     An entry point's value is a callable (called with no arguments) or a module (imported);
     either registers its records through :func:`register_env` and the like.
     """
     _STATE["plugins"] = True
-    return [ep.name for group in PLUGIN_GROUPS for ep in _entry_points(group) if _load_plugin(ep)]
+    for ep in _entry_points():
+        _load_plugin(ep)
+    return [ep.name for ep in _entry_points()]
 
 
 def _source() -> str:
@@ -548,9 +420,9 @@ def _source() -> str:
 
 
 def _add(table: dict, record, what: str):
-    # A copy, not dataclasses.replace: that reads every field, the presented ones included.
-    record, source = copy.copy(record), record.source or _source()
-    object.__setattr__(record, "source", source)
+    from dataclasses import replace
+
+    record = replace(record, source=record.source or _source())
     old = table.get(record.name)
     if old is not None and old != record:
         raise RegistryError(f"{what} {record.name!r} is already registered (by {old.source})")
@@ -560,31 +432,10 @@ def _add(table: dict, record, what: str):
 
 
 def register_env(family: EnvFamily) -> EnvFamily:
-    """Register an environment family (its name must be new; registering it again is a no-op).
-
-    Each of its ``modules`` must name a module that can be imported (a plugin's are checked here,
-    without importing them: one line naming the path that is not).
-    """
+    """Register an environment family (its name must be new; registering it again is a no-op)."""
     if not isinstance(family, EnvFamily):
         raise RegistryError(f"register_env takes an EnvFamily, not {type(family).__name__}")
-    if _source() != "builtin":
-        for path in family.modules:
-            _check_module(family.name, path)
     return _add(_ENVS, family, "env family")
-
-
-def _check_module(owner: str, path) -> None:
-    """:class:`RegistryError` unless ``path`` (``pkg/mod.py`` or ``pkg.mod``) names an importable module."""
-    if not isinstance(path, str) or not path:
-        raise RegistryError(f"env family {owner!r}: modules must be module paths or dotted names, got {path!r}")
-    from gdir.sources import source_file
-
-    try:
-        found = source_file(module_path(path))
-    except (ImportError, ValueError) as exc:
-        raise RegistryError(f"env family {owner!r}: module {path!r} is not importable ({_one_line(exc)})") from None
-    if found is None or not found.exists():
-        raise RegistryError(f"env family {owner!r}: module {path!r} is not importable (no such module on sys.path)")
 
 
 def register_agent_family(family: AgentFamily) -> AgentFamily:
@@ -617,11 +468,9 @@ def _clear_caches() -> None:
 
 
 def reload_plugins() -> None:
-    """Forget the entry points read so far, and which failed (a test that installs a plugin at run time)."""
+    """Forget the entry points read so far (a test that installs a plugin at run time)."""
     _entry_points.cache_clear()
     _STATE["plugins"] = False
-    _LOADED_PLUGINS.difference_update(_BROKEN)  # a broken plugin is tried again
-    _BROKEN.clear()
 
 
 def _valid(name: str, names: Iterable[str], what: str = "valid") -> str:
@@ -654,12 +503,7 @@ def env_family(name: str) -> EnvFamily:
     if name not in _ENVS:
         load_plugins()
     if name not in _ENVS:
-        broken = _broken_for(name, ENTRY_POINT_GROUP)
-        if broken is not None:
-            raise RegistryError(f"env family {name!r}: {broken}")
-        raise RegistryError(
-            f"unknown env family {name!r}; " + _valid(name, [f.name for f in env_families()]) + _broken_note()
-        )
+        raise RegistryError(f"unknown env family {name!r}; " + _valid(name, [f.name for f in env_families()]))
     return _ENVS[name]
 
 
@@ -727,9 +571,6 @@ def _resolve_env(env_id: str) -> tuple[EnvFamily, tuple, int]:
         load_plugins()
         found = _split(env_id)
     if found is None:
-        broken = _broken_for(env_id, ENTRY_POINT_GROUP)
-        if broken is not None:
-            raise EnvIdError(f"env {env_id!r}: {broken}")
         raise EnvIdError(_unknown_env(env_id))
     return found
 
@@ -742,7 +583,7 @@ def _unknown_env(env_id: str) -> str:
     suffixes = ", ".join(f"-{f.instance.letter}S ({f.name})" for f in fams if f.instance)
     return (
         f"unknown env {env_id!r}; {hint}valid: {', '.join(f.full_pattern for f in fams)} "
-        f"(N, G, K integers without leading zeros; instance suffixes {suffixes}, S >= 2){_broken_note()}"
+        f"(N, G, K integers without leading zeros; instance suffixes {suffixes}, S >= 2)"
     )
 
 
@@ -764,9 +605,7 @@ def agent_family(name: str) -> AgentFamily:
     if name not in _AGENT_FAMILIES:
         load_plugins()
     if name not in _AGENT_FAMILIES:
-        raise RegistryError(
-            f"unknown agent family {name!r}; " + _valid(name, [f.name for f in agent_families()]) + _broken_note()
-        )
+        raise RegistryError(f"unknown agent family {name!r}; " + _valid(name, [f.name for f in agent_families()]))
     return _AGENT_FAMILIES[name]
 
 
@@ -796,27 +635,19 @@ def _find_agent(name: str):
 
 @lru_cache(maxsize=1024)
 def _resolve_agent(name: str) -> tuple[AgentSpec, tuple]:
-    """The builtin module that declares the name first, then the agent plugins named so, then
-    every plugin."""
+    """The builtin module that declares the name first, then every plugin."""
     _import_agent_module(name)
     found = _find_agent(name)
-    if found is None:
-        _load_plugins_for(name, AGENT_ENTRY_POINT_GROUP)
-        found = _find_agent(name)
     if found is None:
         load_plugins()
         found = _find_agent(name)
     if found is not None:
         return found
-    broken = _broken_for(name, AGENT_ENTRY_POINT_GROUP)
-    if broken is not None:
-        raise RegistryError(f"agent {name!r}: {broken}")
     _load_builtin()
     raise RegistryError(
         f"unknown agent {name!r}; "
         + _valid(name, [a.name for a in agents()])
         + " (R a positive integer without leading zeros)" * any(a.pattern for a in agents())
-        + _broken_note()
     )
 
 

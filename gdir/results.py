@@ -203,22 +203,6 @@ def load_result(path: str | os.PathLike, expect_cell: str | None = None) -> dict
     return data
 
 
-def results_tag(fidelity: str, runs: int) -> str:
-    """The suffix of the folders of a run with another fidelity or run count than the paper's
-    (``-clean-r100``); empty for the paper's (fidelity ``paper``, 100 runs)."""
-    from gdir.cell import RUNS
-
-    if fidelity == "paper" and runs == RUNS:
-        return ""
-    return f"-{fidelity.replace(':', '_').replace(',', '+')}-r{runs}"
-
-
-def results_root(fidelity: str, runs: int) -> str:
-    """``results`` for the paper's fidelity and run count, else ``results{tag}`` (:func:`results_tag`):
-    a run with other options never writes the canonical results."""
-    return f"results{results_tag(fidelity, runs)}"
-
-
 def result_path(root: str | os.PathLike, cell_id: str) -> Path:
     return Path(root) / f"{cell_id}.json"
 

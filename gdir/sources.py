@@ -1,36 +1,39 @@
-"""What Python actually compiled: the source bytes of every module of ours, recorded at import.
+"""What Python actually compiled: the source bytes of every ``gdir`` module, recorded at import.
 
-A result's key (:mod:`gdir.key`) is the code that computed it, observed: the modules that were
-loaded while its cell computed, each with the bytes that were compiled.  That is only true if
-the bytes are the ones this process ran, not the files on disk when the result is written, so
-:func:`install` (called first thing by ``gdir/__init__.py``) puts an import hook in front of
-``sys.meta_path``: its loader reads each module's source bytes once, records them, and compiles
-exactly those bytes (no ``.pyc`` is read or written, so neither a timestamp nor a stale cache can
-make the code that runs differ from the bytes recorded).
+A result says which code computed it (``provenance.code_hash``).  That is only true if the hash
+is taken from the code this process runs, not from the files on disk when the result is
+written: a module edited while a cell computes (or in a long-lived process, between two cells)
+would otherwise be recorded as the code that ran.  So :func:`install` (called first thing by
+``gdir/__init__.py``) puts an import hook in front of ``sys.meta_path`` for the ``gdir.*``
+modules: its loader reads each module's source bytes once, records them, and compiles exactly
+those bytes (no ``.pyc`` is read or written, so neither a timestamp nor a stale cache can make
+the code that runs differ from the bytes recorded).
 
-Which modules are recorded ("ours"):
+- :func:`compiled_code_hash` is a cell's code hash over the recorded bytes of the cell's
+  modules (:func:`gdir.cell.cell_modules`), importing any not yet imported first: the hash of
+  the code this process computes the cell with.
+- :func:`disk_code_hash` is the same hash over the files as they are on disk now (what the
+  workflow plans with; ``gdir.cell.code_hash``).  For unchanged files both are equal, and equal
+  to the definition results have always recorded: sha256 over ``path + NUL + bytes`` of each
+  module in order, first 16 hex digits.
+- :func:`check_unchanged` raises :class:`SourcesChanged` (one line naming the files) when a
+  module's file on disk no longer holds the bytes this process compiled.
 
-- always ``gdir`` and its submodules, and the top-level packages :func:`watch` names (the
-  packages of the entry points of gdir's plugin groups);
-- while :func:`observe` is on (a compute process, :mod:`gdir.key`), also every module whose
-  source file lies outside the standard library and the site-packages folders: a plugin's second
-  top-level package, a helper module on ``PYTHONPATH``, a package installed editable (setuptools'
-  editable finders are asked like Python's own path finder: the hook asks every finder after it
-  and swaps in its loader when the module is a source file).
+``gdir/__init__.py`` itself runs before the hook exists (it installs it), through Python's own
+loader, which may have used a ``.pyc``.  :func:`install` reads its caller's code object (the
+module code of ``gdir/__init__.py`` being executed) and compares it with the compilation of the
+file's bytes read now: equal code objects (same bytecode, constants, names, line table, nested
+code) mean these bytes are, as far as execution can tell, what ran, and they are recorded;
+otherwise (the file changed after Python read it, or a stale ``.pyc``) the module is marked
+unknown and every hash that covers it raises :class:`SourcesChanged`.  ``gdir/sources.py`` (this
+file, imported by ``gdir/__init__.py`` before the hook) is recorded the same way from its own
+module code object; it is plumbing, in no cell's module list.
 
-A module is keyed by its import path (``gdir/envs/maze.py``, ``byo_pkg/envs.py``), never by where
-it lies, so a key is the same in every checkout.  :func:`loaded` lists the recorded modules now
-in ``sys.modules`` with their bytes; :func:`purge` removes them (a compute process re-imports
-what its cell needs, so that what it loads is exactly what the cell ran); :func:`changed`
-names those whose file no longer holds the bytes compiled.
-
-``gdir/__init__.py`` itself is first imported before the hook exists (it installs it), through
-Python's own loader, which may have used a ``.pyc``.  :func:`install` reads its caller's code
-object (the module code of ``gdir/__init__.py`` being executed) and compares it with the
-compilation of the file's bytes read now: equal code objects mean these bytes are, as far as
-execution can tell, what ran, and they are recorded; otherwise (the file changed after Python
-read it, or a stale ``.pyc``) the module is marked unknown and a key that covers it raises
-:class:`SourcesChanged`.  After :func:`purge` it is re-imported through the hook like any module.
+:func:`import_closure` is the static counterpart for derived outputs (claims, robustness,
+frame, figures): every ``gdir`` module reachable from some modules through ``import``
+statements anywhere in their source (functions' lazy imports included) or named by a string
+constant (the registry's ``importlib`` imports of ``"gdir.envs.maze"``), found with :mod:`ast`;
+:func:`package_data` adds the data files of its packages (templates, the claims' sentences).
 """
 
 from __future__ import annotations
@@ -40,10 +43,8 @@ import hashlib
 import importlib
 import importlib.abc
 import importlib.machinery
-import os
 import re
 import sys
-import sysconfig
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -52,18 +53,14 @@ PACKAGE = "gdir"
 ROOT = Path(__file__).resolve().parent.parent
 
 _compiled: dict[str, bytes] = {}
-"""Module path (import path form) -> the source bytes this process compiled for it."""
+"""Repository-relative path -> the source bytes this process compiled for it."""
 _files: dict[str, Path] = {}
-"""Module path -> the file its bytes were read from."""
+"""Module path -> its file, for the modules of watched packages outside the checkout."""
 _packages: set[str] = {PACKAGE}
-"""Top-level packages whose modules the hook always records: gdir and the plugins' (:func:`watch`)."""
+"""Top-level packages whose modules the hook records: gdir, and the packages of environment
+plugins (:func:`watch`, called by :mod:`gdir.registry` before it loads a plugin)."""
 _unknown: dict[str, str] = {}
-"""Module path -> why the bytes that ran are not known."""
-_code_cache: dict[str, tuple[bytes, object]] = {}
-"""Module path -> (bytes, code object): compiled once per process, reused when the bytes match
-(a compute process forked from this one re-imports its modules without compiling them again)."""
-_observing = False
-"""Whether every module outside the standard library and site-packages is recorded too."""
+"""Repository-relative path -> why the bytes that ran are not known."""
 
 
 class SourcesChanged(RuntimeError):
@@ -92,61 +89,26 @@ def module_path(name: str) -> str:
     return f"{rel}/__init__.py" if (ROOT / rel).is_dir() else f"{rel}.py"
 
 
-def import_path(name: str, is_package: bool) -> str:
-    """A module's key: ``gdir.envs`` -> ``gdir/envs/__init__.py``, ``byo_pkg.envs`` -> ``byo_pkg/envs.py``."""
-    return name.replace(".", "/") + ("/__init__.py" if is_package else ".py")
-
-
-def _third_party_roots() -> tuple[str, ...]:
-    """Folders whose modules are not ours: the standard library and every site-packages folder."""
-    paths = sysconfig.get_paths()
-    roots = {paths.get(k) for k in ("stdlib", "platstdlib", "purelib", "platlib")}
-    roots |= {p for p in sys.path if p.rstrip("/").endswith(("site-packages", "dist-packages"))}
-    return tuple(sorted(os.path.realpath(r) + os.sep for r in roots if r))
-
-
-_THIRD_PARTY = _third_party_roots()
-
-
-def is_ours(name: str, origin: str | None) -> bool:
-    """Whether module ``name`` (source file ``origin``) is recorded: a watched package's, or, while
-    observing, any source file outside the standard library and site-packages."""
-    top = name.split(".")[0]
-    if top in _packages:
-        return True
-    if not _observing or not origin or not origin.endswith(".py") or not os.path.isabs(origin):
-        return False  # a module object some package made up (torch.ops: "_ops.py"), not a file of ours
-    if origin not in _OURS:
-        _OURS[origin] = not os.path.realpath(origin).startswith(_THIRD_PARTY)
-    return _OURS[origin]
-
-
-_OURS: dict[str, bool] = {}
-"""Source file -> whether it lies outside the standard library and site-packages (cached)."""
-
-
 class _RecordingLoader(importlib.machinery.SourceFileLoader):
     """Compiles the bytes it reads, once, and records them; never reads or writes a ``.pyc``."""
 
     def get_code(self, fullname):
         path = self.get_filename(fullname)
         data = self.get_data(path)
-        rel = import_path(fullname, self.is_package(fullname))
-        cached = _code_cache.get(rel)
-        if cached is not None and cached[0] == data:
-            code = cached[1]
-        else:
-            code = self.source_to_code(data, path)
-            _code_cache[rel] = (data, code)
-        _files[rel] = Path(path)
+        code = self.source_to_code(data, path)
+        rel = _rel(path)
+        if fullname.split(".")[0] != PACKAGE:  # a plugin's module: keyed by its import path
+            rel = fullname.replace(".", "/") + ("/__init__.py" if self.is_package(fullname) else ".py")
+            _files[rel] = Path(path)
         _compiled[rel] = data
         _unknown.pop(rel, None)
         return code
 
 
 def watch(package: str) -> None:
-    """Always record the modules of top-level ``package`` too (an environment plugin's).  Call
-    before the package is imported; a module imported before is unknown until :func:`purge`."""
+    """Record the modules of top-level ``package`` too (an environment plugin's), keyed by their
+    import path (``byo_pkg/envs.py``), so that a cell of a plugin's environment hashes the bytes
+    that ran.  Call before the package is imported; a module imported before is unknown."""
     package = package.split(".")[0]
     if package in _packages:
         return
@@ -156,40 +118,31 @@ def watch(package: str) -> None:
             mod = sys.modules[name]
             origin = getattr(getattr(mod, "__spec__", None), "origin", None)
             if origin and origin.endswith(".py"):
-                rel = import_path(name, origin.endswith("__init__.py"))
+                rel = name.replace(".", "/") + ("/__init__.py" if origin.endswith("__init__.py") else ".py")
                 _unknown[rel] = "imported before the recording hook watched its package"
 
 
-#: The entry-point groups through which plugins extend gdir.
-PLUGIN_GROUPS = ("gdir.envs", "gdir.agents", "gdir.guides")
-
-
-def watch_plugins(groups: Iterable[str] = PLUGIN_GROUPS) -> None:
-    """:func:`watch` the top-level package of every entry point of gdir's plugin groups."""
+def watch_plugins(group: str = "gdir.envs") -> None:
+    """:func:`watch` the package of every entry point of ``group`` (the environment plugins), so
+    that a plugin's modules are recorded when the registry first imports them.  Called by the
+    command line before it parses a cell id; the registry itself stays out of it (it is part of
+    every cell's code hash)."""
     from importlib.metadata import entry_points
 
-    for group in groups:
-        for ep in entry_points(group=group):
-            watch(ep.value.partition(":")[0].strip())
+    for ep in entry_points(group=group):
+        watch(ep.value.partition(":")[0].strip())
 
 
 class _Finder(importlib.abc.MetaPathFinder):
-    """Finds a module as the finders after it would, and records it when it is ours (:func:`is_ours`)."""
+    """Finds ``gdir.*`` modules (and those of watched packages) as Python's path finder would,
+    loaded by :class:`_RecordingLoader`."""
 
     def find_spec(self, fullname, path, target=None):
         top = fullname.split(".")[0]
-        if top not in _packages and not _observing:
+        if not fullname.startswith(PACKAGE + ".") and (top == PACKAGE or top not in _packages):
             return None
-        spec = None
-        for finder in sys.meta_path:
-            if finder is self or isinstance(finder, _Finder) or not hasattr(finder, "find_spec"):
-                continue
-            spec = finder.find_spec(fullname, path, target)
-            if spec is not None:
-                break
-        if spec is None or not isinstance(spec.loader, importlib.machinery.SourceFileLoader):
-            return spec
-        if isinstance(spec.loader, _RecordingLoader) or not is_ours(fullname, spec.origin):
+        spec = importlib.machinery.PathFinder.find_spec(fullname, path)
+        if spec is None or type(spec.loader) is not importlib.machinery.SourceFileLoader:
             return spec
         spec.loader = _RecordingLoader(fullname, spec.origin)
         return spec
@@ -205,7 +158,6 @@ def _adopt(rel: str, running) -> None:
         _unknown[rel] = f"unreadable ({exc})"
     if same:
         _compiled[rel] = data
-        _files[rel] = ROOT / rel
         _unknown.pop(rel, None)
     else:
         _unknown.setdefault(rel, "changed after Python read it (or a stale .pyc)")
@@ -239,123 +191,17 @@ _SELF = _rel(__file__)
 _adopt(_SELF, sys._getframe(0).f_code)
 
 
-def observe(on: bool = True) -> None:
-    """Record every module of ours while ``on`` (a compute process; :mod:`gdir.key`)."""
-    global _observing
-    _observing = on
-
-
-def _origin(module) -> str | None:
-    spec = getattr(module, "__spec__", None)
-    origin = getattr(spec, "origin", None) or getattr(module, "__file__", None)
-    return origin if isinstance(origin, str) else None
-
-
-def _is_package(module) -> bool:
-    return hasattr(module, "__path__")
-
-
-def ours_loaded() -> dict[str, str]:
-    """Module name -> import path of every module of ours now in ``sys.modules``."""
-    out = {}
-    main = sys.modules.get("__main__")
-    for name, module in list(sys.modules.items()):
-        if name.startswith("__") or module is None or module is main:
-            continue  # the script itself, under its aliases (__main__, multiprocessing's __mp_main__)
-        if is_ours(name, _origin(module)) or name.split(".")[0] in _packages:
-            out[name] = import_path(name, _is_package(module))
-    return out
-
-
-def purge(keep: Iterable[str] = ()) -> None:
-    """Remove every module of ours from ``sys.modules`` but ``keep`` (module names) and this one,
-    so that what is imported next is read, recorded and run afresh."""
-    keep = {*keep, __name__}
-    for name in ours_loaded():
-        if name not in keep:
-            del sys.modules[name]
-
-
-def loaded(exclude: Iterable[str] = ()) -> dict[str, bytes]:
-    """Import path -> the bytes compiled, for every module of ours in ``sys.modules`` but
-    ``exclude`` (import paths); :class:`SourcesChanged` naming any whose bytes are unknown."""
-    exclude = set(exclude)
-    out, unknown = {}, []
-    for name, rel in sorted(ours_loaded().items(), key=lambda kv: kv[1]):
-        if rel in exclude or rel == _SELF:
-            continue
-        if rel in _compiled and rel not in _unknown:
-            out[rel] = _compiled[rel]
-        elif _origin(sys.modules.get(name)) and str(_origin(sys.modules.get(name))).endswith(".py"):
-            unknown.append(f"{rel} ({_unknown.get(rel, 'loaded by another loader than the recording hook')})")
-    if unknown:
-        raise SourcesChanged(f"the code that ran is unknown: {', '.join(unknown)}")
-    return out
-
-
-def source_file(rel: str) -> Path | None:
-    """Where module ``rel`` (import path) lies now, found as an import would find it, without
-    running it: gdir's under this checkout, another's through ``sys.meta_path``'s finders."""
-    if rel.split("/")[0] == PACKAGE:
-        return ROOT / rel
-    parts = module_name(rel).split(".")
-    search = None
-    spec = None
-    for i in range(len(parts)):
-        fullname = ".".join(parts[: i + 1])
-        spec = None
-        for finder in sys.meta_path:
-            if isinstance(finder, _Finder) or not hasattr(finder, "find_spec"):
-                continue
-            try:
-                spec = finder.find_spec(fullname, search)
-            except (ImportError, ValueError):
-                spec = None
-            if spec is not None:
-                break
-        if spec is None:
-            return None
-        search = spec.submodule_search_locations
-    return Path(spec.origin) if spec is not None and spec.origin else None
-
-
-def changed(modules: dict[str, bytes]) -> list[str]:
-    """Those of ``modules`` (import path -> bytes compiled) whose file on disk holds other bytes."""
-    out = []
-    for rel, data in modules.items():
-        path = _files.get(rel) or source_file(rel)
-        try:
-            same = path is not None and path.read_bytes() == data
-        except OSError:
-            same = False
-        if not same:
-            out.append(rel)
-    return out
-
-
-def check_unchanged(modules: dict[str, bytes]) -> None:
-    """Raise :class:`SourcesChanged` naming every module of ``modules`` whose file changed."""
-    bad = changed(modules)
-    if bad:
-        raise SourcesChanged(
-            f"sources changed while the cell computed: {', '.join(bad)}"
-            " (the result of the code that ran would be stale; not written)"
-        )
-
-
-def prewarm(root: str | Path | None = None) -> None:
-    """Compile every ``gdir`` module under ``root`` once (not run), so that the compute
-    processes forked from this one re-import them without compiling (:data:`_code_cache`)."""
-    base = Path(root) if root is not None else ROOT
-    for path in sorted((base / PACKAGE).rglob("*.py")):
-        rel = path.relative_to(base).as_posix()
-        if rel in _code_cache:
-            continue
-        try:
-            data = path.read_bytes()
-            _code_cache[rel] = (data, compile(data, str(path), "exec", dont_inherit=True))
-        except (OSError, SyntaxError, ValueError):
-            continue
+def compiled_bytes(rel: str) -> bytes:
+    """The bytes this process compiled for module ``rel``, importing it first if need be."""
+    if rel not in _compiled and rel not in _unknown:
+        if not installed():
+            raise SourcesChanged(f"{rel}: the recording import hook is not installed (gdir.sources.install)")
+        importlib.import_module(module_name(rel))
+        if rel not in _compiled and rel not in _unknown:
+            _unknown[rel] = "loaded by another loader than the recording hook"
+    if rel in _unknown:
+        raise SourcesChanged(f"the code that ran is unknown: {rel} ({_unknown[rel]})")
+    return _compiled[rel]
 
 
 def _digest(items: Iterable[tuple[str, bytes]]) -> str:
@@ -367,11 +213,67 @@ def _digest(items: Iterable[tuple[str, bytes]]) -> str:
     return h.hexdigest()[:16]
 
 
+def hash_compiled(modules: Iterable[str]) -> str:
+    """The code hash of ``modules`` (repository-relative paths) over the bytes this process compiled."""
+    return _digest((rel, compiled_bytes(rel)) for rel in modules)
+
+
+def _file(rel: str, base: Path) -> Path:
+    """The file of module path ``rel``: under ``base``, else a watched plugin's (where it was
+    imported from, or where it would be)."""
+    path = base / rel
+    if path.exists() or rel.split("/")[0] == PACKAGE:
+        return path
+    if rel in _files:
+        return _files[rel]
+    from importlib.util import find_spec
+
+    spec = find_spec(module_name(rel))
+    return Path(spec.origin) if spec is not None and spec.origin else path
+
+
 def hash_files(modules: Iterable[str], root: str | Path | None = None) -> str:
-    """The content hash of files ``modules`` (paths under ``root``, default this checkout), for
-    the derived outputs' code records (path + NUL + bytes, 16 hex)."""
+    """The code hash of ``modules`` over the files under ``root`` (default: this checkout) now;
+    a plugin's modules (outside the checkout) where Python finds them."""
     base = Path(root) if root is not None else ROOT
-    return _digest((rel, (base / rel).read_bytes()) for rel in modules)
+    return _digest((rel, _file(rel, base).read_bytes()) for rel in modules)
+
+
+def compiled_code_hash(cell) -> str:
+    """A cell's code hash over the bytes this process compiled (imports its modules first)."""
+    from gdir.cell import cell_modules
+
+    return hash_compiled(cell_modules(cell))
+
+
+def disk_code_hash(cell, root: str | Path | None = None) -> str:
+    """A cell's code hash over its modules' files on disk now (the workflow plans with it)."""
+    from gdir.cell import cell_modules
+
+    return hash_files(cell_modules(cell), root)
+
+
+def changed(modules: Iterable[str]) -> list[str]:
+    """Those of ``modules`` whose file on disk differs from the bytes compiled (or is unreadable)."""
+    out = []
+    for rel in modules:
+        try:
+            same = _file(rel, ROOT).read_bytes() == compiled_bytes(rel)
+        except (OSError, SourcesChanged):
+            same = False
+        if not same:
+            out.append(rel)
+    return out
+
+
+def check_unchanged(modules: Iterable[str]) -> None:
+    """Raise :class:`SourcesChanged` naming every module of ``modules`` whose file changed."""
+    bad = changed(modules)
+    if bad:
+        raise SourcesChanged(
+            f"sources changed since this process imported them: {', '.join(bad)}"
+            " (the result of the code that ran would be stale; not written)"
+        )
 
 
 # --- the static import graph (derived outputs' code inputs) -----------------------------------

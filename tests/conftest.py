@@ -10,9 +10,6 @@
   else ``<repository root>/../shared/reference``.
 - :func:`committed_frame` is ``gdir.frame.load_frame`` of the committed ``results/``, built once per
   test run (4 CPU-seconds) and shared by the pytest-xdist workers through the run's temporary folder.
-- :func:`plugin_env` installs plugins of ``tests/contract_pkg`` for a second process: a
-  distribution record per plugin (``*.dist-info/entry_points.txt``, as pip writes it) in a folder
-  put on ``PYTHONPATH`` with the packages.
 """
 
 from __future__ import annotations
@@ -167,46 +164,3 @@ def committed_frame(tmp_path_factory):
         tmp.write_bytes(pickle.dumps(frame))
         tmp.rename(cache)
         return frame
-
-
-#: The plugin packages of tests/contract_pkg: name -> (entry-point group, entry point value).
-CONTRACT_PLUGINS = {
-    "keydoor": ("gdir.envs", "keydoor_env:register"),
-    "breach": ("gdir.envs", "breach_envs:register"),
-    "broken": ("gdir.envs", "broken_env:register"),
-    "wrongpath": ("gdir.envs", "wrongpath_env:register"),
-    "greedy": ("gdir.agents", "greedy_agent:register"),
-}
-CONTRACT_PKG = REPO / "tests" / "contract_pkg"
-
-
-def plugin_env(site: Path, *names: str) -> dict[str, str]:
-    """This checkout's environment (:func:`checkout_env`) with the plugins ``names`` of
-    :data:`CONTRACT_PLUGINS` installed: one distribution record each, written into ``site``."""
-    for name in names:
-        group, value = CONTRACT_PLUGINS[name]
-        info = site / f"gdir_test_{name}-0.1.dist-info"
-        info.mkdir(parents=True, exist_ok=True)
-        (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: gdir-test-{name}\nVersion: 0.1\n")
-        (info / "entry_points.txt").write_text(f"[{group}]\n{name} = {value}\n")
-    env = checkout_env()
-    env["PYTHONPATH"] = os.pathsep.join([env["PYTHONPATH"], str(CONTRACT_PKG), str(site)])
-    return env
-
-
-def readme_example(tmp_path, first_line: str):
-    """The README's Python block that begins with ``first_line``, as the module it names, imported."""
-    import importlib
-    import re
-
-    text = (REPO / "README.md").read_text()
-    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
-    (block,) = [b for b in blocks if b.startswith(first_line)]
-    path = first_line.removeprefix("# ").split(" ")[0]
-    (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
-    (tmp_path / path).write_text(block)
-    sys.path.insert(0, str(tmp_path))
-    try:
-        return importlib.import_module(path.removesuffix(".py").replace("/", "."))
-    finally:
-        sys.path.remove(str(tmp_path))

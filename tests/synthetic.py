@@ -67,23 +67,12 @@ def write_result(root: Path, cell, solve_count, first, memory, avg, mn, mx, runs
     return doc
 
 
-def current_provenance(record: dict, fidelity: str = "paper") -> dict:
-    """A provenance block whose key a planner takes as current: it records one module (the
-    compute dispatch, as it is now), no distribution, and the cell ``record`` under ``fidelity``."""
-    from gdir import key
-
-    k = {
-        "version": key.KEY_VERSION,
-        "modules": {"gdir/compute.py": key.current_hash("gdir/compute.py")},
-        "distributions": {},
-        "cell": {"record": record, "fidelity": fidelity},
-    }
-    return {"code_hash": key.digest(k), "key": k}
-
-
 def with_provenance(doc: dict) -> dict:
     """A computed document (``run_cell``, no provenance) as it is written to ``results/``."""
-    return {**doc, "provenance": current_provenance(doc["cell"], doc["fidelity"])}
+    from gdir.cell import code_hash
+    from gdir.experiments import parse_cell
+
+    return {**doc, "provenance": {"code_hash": code_hash(parse_cell(doc["cell"]["id"]))}}
 
 
 #: Agents whose synthetic runs draw random numbers (seed-dependent): the others are seed-invariant.
@@ -97,6 +86,8 @@ def write_cells(root: Path, cells, runs: int = 20, current: bool = True) -> list
     cell's code hash (a planner sees the result as up to date)."""
     import zlib
 
+    from gdir.cell import code_hash
+
     out = []
     for cell in cells:
         h = zlib.crc32(cell.id.encode())
@@ -108,7 +99,7 @@ def write_cells(root: Path, cells, runs: int = 20, current: bool = True) -> list
             r["draws"] = 7 if cell.agent in DRAWING else 0
         doc = result_doc(cell, records)
         if current:
-            doc["provenance"] = current_provenance(doc["cell"], doc["fidelity"])
+            doc["provenance"] = {"code_hash": code_hash(cell)}
         path = Path(root) / f"{cell.id}.json"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(doc))

@@ -1,6 +1,6 @@
 """`gdir run-many` (gdir/batch.py): many cells in one process, each result written atomically as it
 finishes, current results skipped, bad ids refused up front, a kill loses only the running cell,
-each cell computes in a process of its own, so edited sources are read by the next cell."""
+changed sources restart the process with fresh imports."""
 
 from __future__ import annotations
 
@@ -15,7 +15,6 @@ from pathlib import Path
 import pytest
 from conftest import REPO, checkout_env, require, run_gdir
 
-from gdir import key
 from gdir.cli import main
 
 COMPARED = ("schema", "cell", "fidelity", "summary", "runs_detail")
@@ -67,18 +66,17 @@ def test_computes_each_cell_once_and_skips_current_results(tmp_path):
     assert (tmp_path / "done").read_text() == "".join(f"{c}\n" for c in FAST)
     assert "3 computed, 0 present, 0 failed" in out.stderr
 
-    # Present with its key current: skipped.  Stale (a module it records changed) or broken: computed.
+    # Present with the current code hash: skipped.  Stale (another code hash) or broken: computed.
     stale = root / f"{FAST[1]}.json"
     doc = json.loads(stale.read_text())
-    doc["provenance"]["key"]["modules"]["gdir/envs/hanoi.py"] = "0" * 16
-    doc["provenance"]["code_hash"] = key.digest(doc["provenance"]["key"])
+    doc["provenance"]["code_hash"] = "0" * 16
     stale.write_text(json.dumps(doc))
     (root / f"{FAST[2]}.json").write_text('{"schema": 1, "cell": ')
     again = run_gdir("run-many", *FAST, "--results", str(root), cwd=tmp_path)
     assert again.returncode == 0, again.stderr
     assert _statuses(again.stdout) == {FAST[0]: ["present"], FAST[1]: ["computed"], FAST[2]: ["computed"]}
     reasons = {json.loads(line)["cell"]: json.loads(line).get("reason") for line in again.stdout.splitlines()}
-    assert reasons[FAST[1]] == "module gdir/envs/hanoi.py changed"
+    assert reasons[FAST[1]].startswith("code hash 0000000000000000")
     assert reasons[FAST[2]].startswith("unreadable")
     assert all(_same_as_committed(root, c) for c in FAST)
 
@@ -108,16 +106,16 @@ def test_bad_ids_are_each_named_and_nothing_is_computed(tmp_path):
 
 
 def test_a_failing_cell_does_not_stop_the_others(tmp_path, monkeypatch):
-    import gdir.key
+    import gdir.compute
 
-    real = gdir.key.compute
+    real = gdir.compute.timed_compute_cell
 
     def broken(cell, fidelity):
         if cell.id == FAST[1]:
-            raise gdir.key.ComputeFailed(f"{cell.id}: planted failure")
+            raise RuntimeError("planted failure")
         return real(cell, fidelity)
 
-    monkeypatch.setattr(gdir.key, "compute", broken)
+    monkeypatch.setattr(gdir.compute, "timed_compute_cell", broken)
     root, done = tmp_path / "results", tmp_path / "done"
     assert main(["run-many", *FAST, "--results", str(root), "--done", str(done)]) == 1
     assert (root / f"{FAST[0]}.json").exists() and (root / f"{FAST[2]}.json").exists()
@@ -172,9 +170,9 @@ def test_a_kill_loses_only_the_running_cell_and_a_rerun_computes_the_rest(tmp_pa
 # A run-many killed (SIGKILL, from inside) when it starts its third cell: deterministic.
 _KILLED = """
 import os, signal, sys
-import gdir.key as compute
+import gdir.compute as compute
 
-real, seen = compute.compute, []
+real, seen = compute.timed_compute_cell, []
 
 def killed(cell, fidelity):
     seen.append(cell.id)
@@ -182,8 +180,7 @@ def killed(cell, fidelity):
         os.kill(os.getpid(), signal.SIGKILL)
     return real(cell, fidelity)
 
-compute.compute = killed
-from gdir import key
+compute.timed_compute_cell = killed
 from gdir.cli import main
 sys.exit(main())
 """
@@ -204,36 +201,63 @@ def test_every_cell_finished_before_a_kill_is_written(tmp_path):
     assert all(_same_as_committed(root, c) for c in FAST[:2])
 
 
-# A run-many whose gdir.key.compute raises SourcesChanged for one cell (as it does when the
-# sources keep changing while that cell computes, after its attempts).
+# A run-many whose gdir.compute.timed_compute_cell raises SourcesChanged for one cell the first
+# time it is computed, as it does when a module's file changed after it was imported.
 _PLANTED = """
 import os, sys
-import gdir.key as key
+import gdir.compute as compute
 
-real = key.compute
+real = compute.timed_compute_cell
 
 def planted(cell, fidelity):
-    if cell.id == os.environ["PLANTED_CELL"]:
-        raise key.SourcesChanged("sources changed while the cell computed: gdir/envs/hanoi.py; gave up after 3 attempts")
+    if cell.id == os.environ["PLANTED_CELL"] and (os.environ.get("PLANTED_ALWAYS") or not os.environ.get(compute.RESTARTS_ENV)):
+        raise compute.SourcesChanged("gdir/envs/hanoi.py changed since it was imported")
     return real(cell, fidelity)
 
-key.compute = planted
-from gdir import key
+compute.timed_compute_cell = planted
 from gdir.cli import main
 sys.exit(main())
 """
 
 
-def test_sources_that_keep_changing_fail_that_cell_only(tmp_path):
-    out = subprocess.run(
+def _planted(tmp_path: Path, **env: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
         [sys.executable, "-c", _PLANTED, "run-many", *FAST, "--results", str(tmp_path / "results")],
         cwd=tmp_path,
-        env=checkout_env({**os.environ, "PLANTED_CELL": FAST[1]}),
+        env=checkout_env({**os.environ, "PLANTED_CELL": FAST[1], **env}),
         capture_output=True,
         text=True,
         timeout=120,
     )
+
+
+def test_changed_sources_restart_the_process_which_skips_the_finished_cells(tmp_path):
+    out = _planted(tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stderr.count("restarting with the current sources") == 1, out.stderr
+    assert "gdir/envs/hanoi.py changed" in out.stderr
+    # Before the restart: FAST[0] computed; after it (a fresh process): FAST[0] present, the rest computed.
+    assert _statuses(out.stdout) == {FAST[0]: ["computed", "present"], FAST[1]: ["computed"], FAST[2]: ["computed"]}
+    assert all(_same_as_committed(tmp_path / "results", c) for c in FAST)
+
+
+def test_sources_that_keep_changing_stop_the_process(tmp_path):
+    from gdir.compute import MAX_RESTARTS
+
+    out = _planted(tmp_path, PLANTED_ALWAYS="1")
     assert out.returncode == 1, out.stderr
-    assert "gdir/envs/hanoi.py; gave up after 3 attempts" in out.stderr
-    assert _statuses(out.stdout) == {FAST[0]: ["computed"], FAST[1]: ["failed"], FAST[2]: ["computed"]}
-    assert all(_same_as_committed(tmp_path / "results", c) for c in (FAST[0], FAST[2]))
+    assert out.stderr.count("restarting with the current sources") == MAX_RESTARTS, out.stderr
+    assert f"gave up after {MAX_RESTARTS} restarts" in out.stderr.splitlines()[-1]
+    # Stopped at the changed cell: FAST[0] computed once, then found present by each fresh process.
+    assert _statuses(out.stdout) == {FAST[0]: ["computed"] + ["present"] * MAX_RESTARTS}
+
+
+def test_changed_sources_in_a_function_call_reach_the_caller(tmp_path, monkeypatch):
+    import gdir.compute
+
+    def changed(cell, fidelity):
+        raise gdir.compute.SourcesChanged("gdir/envs/nim.py changed since it was imported")
+
+    monkeypatch.setattr(gdir.compute, "timed_compute_cell", changed)
+    assert main(["run-many", FAST[0], "--results", str(tmp_path)]) == 1  # no exec of the caller
+    assert not list(tmp_path.rglob("*.json"))

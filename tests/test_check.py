@@ -74,8 +74,7 @@ def test_ppo_row_test_dash_counts_as_100_and_detects_a_shift():
 @pytest.fixture(scope="module")
 def base(tmp_path_factory) -> Path:
     """Results (committed copy + computed Table 14/27 cells) and a two-table published dir."""
-    from gdir.fidelity import PAPER
-    from gdir.key import compute
+    from gdir.compute import timed_compute_cell
     from gdir.results import result_path, write_json_atomic
 
     base = tmp_path_factory.mktemp("check-base")
@@ -86,7 +85,7 @@ def base(tmp_path_factory) -> Path:
     for t in TABLES:
         for _, cell in ex.table_rows(t):
             if not result_path(results, cell.id).exists():
-                write_json_atomic(result_path(results, cell.id), compute(cell, PAPER))
+                write_json_atomic(result_path(results, cell.id), timed_compute_cell(cell))
     published = base / "published"
     published.mkdir()
     for t in TABLES:

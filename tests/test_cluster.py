@@ -97,6 +97,26 @@ def slurm(tmp_path_factory):
     os.environ.update(saved)
 
 
+def _stale_hashes_made_current(dst: Path) -> int:
+    """Record the scratch's own code hash in results of other code (content unchanged): the
+    tests plan only the cells they delete.  A no-op once the committed results are current."""
+    from gdir.cell import cell_modules, code_hash
+
+    hashes, n = {}, 0
+    for path in (dst / "results").glob("**/*.json"):
+        cell = ex.parse_cell(path.relative_to(dst / "results").with_suffix("").as_posix())
+        if cell.family == "ppo":
+            continue
+        key = cell_modules(cell)
+        hashes.setdefault(key, code_hash(cell, dst))
+        text = path.read_text()
+        m = re.search(r'"code_hash": "([0-9a-f]{16})"', text)
+        if m and m.group(1) != hashes[key]:
+            path.write_text(text.replace(m.group(0), f'"code_hash": "{hashes[key]}"'))
+            n += 1
+    return n
+
+
 @pytest.fixture(scope="module")
 def scratch(tmp_path_factory, slurm):
     """A git clone of this checkout (plus its uncommitted changes, committed in the clone, so the
@@ -115,6 +135,7 @@ def scratch(tmp_path_factory, slurm):
         if src.is_file() and not rel.startswith("results/"):
             (dst / rel).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dst / rel)
+    rehashed = _stale_hashes_made_current(dst)
     git = ["git", "-c", "user.name=test", "-c", "user.email=test@localhost"]
     subprocess.run([*git, "add", "-A"], cwd=dst, check=True)
     subprocess.run([*git, "commit", "-q", "--allow-empty", "-m", "cluster test scratch"], cwd=dst, check=True)
@@ -123,6 +144,8 @@ def scratch(tmp_path_factory, slurm):
         for p in (dst / sub).rglob("*"):
             if p.is_file():
                 os.utime(p, (later, later))
+    if rehashed:
+        print(f"{rehashed} results of other code: their code hash made current in the scratch clone")
     return dst
 
 

@@ -23,6 +23,7 @@ import pytest
 from conftest import require_file
 
 from gdir import experiments as ex
+from gdir.cell import code_hash
 from gdir.sources import hash_files, import_closure, package_data
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,6 +55,17 @@ def _planned(cwd: Path, *args: str) -> dict[str, int]:
     return counts
 
 
+def _make_current(path: Path, cell_id: str, hashes: dict) -> None:
+    cell = ex.parse_cell(cell_id)
+    modules = ex.cell_modules(cell)
+    if modules not in hashes:
+        hashes[modules] = code_hash(cell)
+    text = path.read_text()
+    new = re.sub(r'"code_hash": "[0-9a-f]{16}"', f'"code_hash": "{hashes[modules]}"', text)
+    if new != text:
+        path.write_text(new)
+
+
 def _copy_project(dst: Path) -> Path:
     from gdir.claims import clean_cell_ids
 
@@ -65,6 +77,7 @@ def _copy_project(dst: Path) -> Path:
             shutil.copy2(src, dst / name)
     shutil.copytree(ROOT / "paper_tables" / "published", dst / "paper_tables" / "published")
     shutil.copytree(ROOT / "paper_figures", dst / "paper_figures")
+    hashes: dict = {}
     wanted = [("results", c.id) for c in ex.all_cells()] + [(CLEAN, cid) for cid in clean_cell_ids()]
     for root, cid in wanted:
         src = ROOT / root / f"{cid}.json"
@@ -74,6 +87,7 @@ def _copy_project(dst: Path) -> Path:
         out = dst / root / f"{cid}.json"
         out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(src, out)
+        _make_current(out, cid, hashes)
     t0 = time.time() - 3600
     for name, base in (("results", t0), (CLEAN, t0), ("gdir", t0 + 100), ("workflow", t0 + 100)):
         for p in (dst / name).rglob("*"):

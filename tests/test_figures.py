@@ -64,6 +64,7 @@ def test_path_cache_agrees_with_the_cached_cells(env):
     for agent in paths.PATH_AGENTS:
         entry = doc["agents"][agent]
         cell = ex.Cell(env, agent, True)
+        assert entry["code_hash"] == ex.code_hash(cell), "path cache is stale: snakemake figures recomputes it"
         detail = _detail(cell.id)
         assert entry["runs"] == [[r["solved"], r["steps"]] for r in detail]
         solved = [r["steps"] for r in detail if r["solved"]]

@@ -117,15 +117,14 @@ def test_plain_ids_keep_their_instance():
 
 
 def test_instance_cells_depend_on_the_instance_module():
-    """The observed key of an instance cell holds gdir/envs/instances.py; the plain id's does not."""
-    from gdir import key
-    from gdir.fidelity import PAPER
-
-    def modules(cid):
-        return set(key.compute(ex.parse_cell(cid, runs=1), PAPER)["provenance"]["key"]["modules"])
-
-    assert "gdir/envs/instances.py" not in modules("cartpole-50/explore-count/replay/trial-0")
-    assert "gdir/envs/instances.py" in modules("cartpole-50-s2/explore-count/replay/trial-0")
+    plain = ex.parse_cell("cartpole-50/explore-count/replay/trial-0")
+    seeded = ex.parse_cell("cartpole-50-s2/explore-count/replay/trial-0")
+    maze = ex.parse_cell("unwalled-maze-10-l2/explore-count/replay/trial-0")
+    assert "gdir/envs/instances.py" not in ex.cell_modules(plain)
+    assert "gdir/envs/instances.py" in ex.cell_modules(seeded)
+    assert ex.cell_modules(maze) == ex.cell_modules(ex.parse_cell("unwalled-maze-10/explore-count/replay/trial-0"))
+    ppo = ex.parse_cell("cartpole-50/ppo-discrete/no-replay/trial-0")
+    assert ex.cell_modules(ppo) == ("gdir/summary.py", "gdir/envs/classic.py", "gdir/agents/ppo.py")
 
 
 # --- random draws ---------------------------------------------------------------------------

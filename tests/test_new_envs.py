@@ -128,8 +128,8 @@ def test_ids_and_errors():
             registry.lookup_env(bad)
 
 
-def test_registering_changes_no_paper_cells_key():
-    """In a fresh process: paper cells' observed keys before and after every entry point loads."""
+def test_registering_changes_no_paper_cells_code_hash():
+    """In a fresh process: paper cells' code hashes and modules before and after every entry point loads."""
     cells = [
         "walled-maze-10/explore-count-gdir/replay/trial-0",
         "unwalled-maze-20-l3/go-explore/replay/trial-0",
@@ -143,12 +143,10 @@ def test_registering_changes_no_paper_cells_key():
 import json
 from importlib.metadata import EntryPoint
 from gdir import registry
-from gdir import key
-from gdir.cell import parse_cell
-from gdir.fidelity import PAPER
+from gdir.cell import cell_modules, code_hash, parse_cell
 cells = {cells!r}
 def hashes():
-    return {{c: key.compute(parse_cell(c, runs=1), PAPER)["provenance"]["key"] for c in cells}}
+    return {{c: [code_hash(parse_cell(c)), list(cell_modules(parse_cell(c)))] for c in cells}}
 before = hashes()
 for name, value in {ENTRY_POINTS!r}.items():
     registry._load_plugin(EntryPoint(name, value, registry.ENTRY_POINT_GROUP))
@@ -161,7 +159,7 @@ print(json.dumps([before, after, sorted(registry.sources())]))
     before, after, names = json.loads(out.stdout)
     assert before == after
     assert {"minigrid-doorkey", "frozenlake", "acrobot"} <= set(names)
-    assert not any("gym_graph" in m or "minigrid" in m for k in after.values() for m in k["modules"])
+    assert not any("gym_graph" in m or "minigrid" in m for _, mods in after.values() for m in mods)
 
 
 # --- the adapter against deep copies of the real environment --------------------------------------
@@ -451,11 +449,12 @@ def test_a_cell_runs_through_gdir_run(cid, entry_point_site, tmp_path):
     assert out.returncode == 0, out.stdout + out.stderr
     doc = json.loads(out_path.read_text())
     assert doc["cell"]["id"] == cid and doc["summary"]["runs"] == 3
-    from gdir import key
+    from gdir.cell import cell_modules, code_hash, parse_cell
 
-    assert doc["provenance"]["code_hash"] == key.digest(doc["provenance"]["key"])
-    own = {m.replace(".", "/") + ".py" if not m.endswith(".py") else m for m in registry.lookup_env(doc["cell"]["env"])[0].modules}
-    assert own <= set(doc["provenance"]["key"]["modules"])
+    cell = parse_cell(cid)
+    assert doc["provenance"]["code_hash"] == code_hash(cell)
+    own = registry.lookup_env(cell.env)[0].modules
+    assert set(own) <= set(cell_modules(cell))
 
 
 @pytest.mark.integration

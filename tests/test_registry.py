@@ -4,17 +4,18 @@ the environment contract checked for every registered family (gymnasium's env_ch
 
 from __future__ import annotations
 
+import hashlib
 import json
 import subprocess
 import sys
 from dataclasses import replace
 
 import pytest
-from conftest import checkout_env
+from conftest import REPO, checkout_env
 
 from gdir import experiments as ex
 from gdir import registry
-from gdir.cell import Cell, CellError, parse_cell
+from gdir.cell import Cell, CellError, cell_modules, code_hash, parse_cell
 from gdir.envs import EnvIdError, build_env, env_label, env_title, parse_env_id, split_instance
 from gdir.rng import LegacyRandom
 
@@ -36,8 +37,7 @@ def test_the_paper_families_and_agents_in_the_papers_order():
     # First, in the paper's order; a plugin that an earlier test of this process loaded (gdir's
     # own: acrobot, frozenlake, minigrid) comes after them (two xdist workers share the files).
     assert [f.name for f in registry.env_families()][: len(PAPER_FAMILIES)] == list(PAPER_FAMILIES)
-    # An agent plugin of gdir's own (the guided agents, gdir/guides.py) likewise after the paper's.
-    assert [f.name for f in registry.agent_families()][:3] == ["tabular", "go-explore", "ppo"]
+    assert [f.name for f in registry.agent_families()] == ["tabular", "go-explore", "ppo"]
     rows = [a for _, a in ex.AGENT_ROWS]
     assert list(registry.agent_names())[: len(rows)] == rows  # Tables 8-19's rows come first
     assert registry.gdir_twins() == (
@@ -46,9 +46,6 @@ def test_the_paper_families_and_agents_in_the_papers_order():
         ("explore-count-gdir", "explore-count"),
     )
     for a in registry.agents():
-        if a.family == "guided":  # gdir's own guided agents, loaded by an earlier test of this process
-            assert a.source.startswith("plugin ") and "gdir.guides:" in a.source, a
-            continue
         assert a.colour and a.label and a.source == "builtin", a
         if a.gdir:  # a GDIR agent shares its twin's hue
             assert a.colour == registry.agent(a.base).colour
@@ -143,8 +140,8 @@ def test_labels_and_titles_come_from_the_records():
 def test_a_cell_lookup_imports_only_its_own_families_modules():
     code = """
 import sys
-from gdir.experiments import parse_cell
-c = parse_cell("hanoi-3/q-test/no-replay/trial-0")
+from gdir.experiments import parse_cell, cell_modules
+c = parse_cell("hanoi-3/q-test/no-replay/trial-0"); cell_modules(c)
 print(" ".join(sorted(m for m in sys.modules if m.startswith("gdir."))))
 """
     mods = set(_python(code).stdout.split())
@@ -163,11 +160,82 @@ def test_listing_the_papers_cells_reads_no_entry_point_and_imports_no_torch():
 import sys
 from gdir import experiments as ex, registry
 for c in ex.all_cells() + ex.robustness_cells(lambda c: True, 1, 2):
-    ex.parse_cell(c.id)
+    ex.cell_modules(ex.parse_cell(c.id))
 print(registry._entry_points.cache_info().currsize, registry._LOADED_PLUGINS,
       [m for m in ("torch", "gymnasium", "minigrid", "stable_baselines3") if m in sys.modules])
 """
     assert _python(code).stdout.split("\n")[0] == "0 set() []"
+
+
+# --- code hashes -----------------------------------------------------------------------------------
+
+
+def _paper_cells() -> list[Cell]:
+    return ex.all_cells() + ex.robustness_cells(lambda c: True, 2, 2)
+
+
+def test_registering_an_environment_changes_no_existing_cells_hash():
+    cells = _paper_cells()
+    before = {c.id: (cell_modules(c), code_hash(c)) for c in cells}
+    corridor = registry.EnvFamily(
+        name="zz-line",
+        pattern="zz-line-N",
+        parse=lambda e: (int(e.rsplit("-", 1)[1]),) if e.startswith("zz-line-") and e[8:].isdigit() else None,
+        build=lambda p, s: None,
+        kind="discrete",
+        label="Line",
+        gdir="none",
+        modules=("tests/test_registry.py",),
+    )
+    registry.register_env(corridor)
+    try:
+        assert registry.lookup_env("zz-line-4")[0].name == "zz-line"
+        after = {c.id: (cell_modules(c), code_hash(c)) for c in cells}
+    finally:
+        registry.unregister_env("zz-line")
+    assert after == before
+    assert not any("tests/test_registry.py" in mods for mods, _ in after.values())
+
+
+def test_the_ppo_code_hash_is_unchanged():
+    """PPO sets hash summary.py, classic.py, ppo.py (path, NUL, bytes; 16 hex digits), and that
+    is the hash the committed sets record."""
+    recorded = {}
+    for c in ex.ppo_cells():
+        path = REPO / "results" / f"{c.id}.json"
+        if path.exists():
+            h = json.loads(path.read_text())["provenance"].get("code_hash")
+            if h is not None:
+                recorded[c.id] = h
+    want = hashlib.sha256()
+    for rel in ("gdir/summary.py", "gdir/envs/classic.py", "gdir/agents/ppo.py"):
+        want.update(rel.encode() + b"\0" + (REPO / rel).read_bytes())
+    for c in ex.ppo_cells():
+        assert cell_modules(c) == ("gdir/summary.py", "gdir/envs/classic.py", "gdir/agents/ppo.py")
+        assert code_hash(c) == want.hexdigest()[:16]
+    assert recorded and set(recorded.values()) == {want.hexdigest()[:16]}
+
+
+def test_a_cells_modules_are_its_families_and_the_shared_code():
+    c = parse_cell("cartpole-50-s2/explore-count/replay/trial-0")
+    assert cell_modules(c) == (
+        *registry.ALGORITHM4_MODULES,
+        "gdir/envs/classic.py",
+        "gdir/envs/classic_family.py",
+        "gdir/envs/instances.py",
+        "gdir/agents/go_explore.py",
+        "gdir/agents/replay.py",
+        "gdir/agents/trajectory.py",
+    )
+    assert cell_modules(parse_cell("unwalled-maze-10-l3/td-test/no-replay/trial-0")) == (
+        *registry.ALGORITHM4_MODULES,
+        "gdir/envs/maze.py",
+        "gdir/agents/tabular.py",
+        "gdir/agents/trajectory.py",
+    )
+
+
+# --- the grid reads the registry ---------------------------------------------------------------------
 
 
 def test_agent_rows_and_beyond_cells():

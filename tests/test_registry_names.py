@@ -1,8 +1,7 @@
 """No module of gdir/ names an environment family or an agent, except where the names live.
 
 The registry (:mod:`gdir.registry`) holds every fact about a family or an agent; the records
-are declared in the environment and agent modules, and shown as gdir/presentation.py says
-(labels, colours, order, titles, keyed by name); the paper's own data names them too: the
+are declared in the environment and agent modules; the paper's own data names them too: the
 grid (:mod:`gdir.experiments`: which cells feed which table and figure), the claims' sentences
 (:mod:`gdir.claims`) and the quirks (:mod:`gdir.quirks`, which cells each quirk touches).  Every
 other module (the cell grammar, the frame, tables, figures, robustness, the gate, the CLI)
@@ -31,11 +30,16 @@ ALLOWED = {
     "gdir/registry.py": "the registry (its index of where the paper's records are declared)",
     "gdir/envs/*.py": "the environment modules declare their families",
     "gdir/agents/*.py": "the agent modules declare their agents",
-    "gdir/guides.py": "declares the guided GDIR agents (gdir's own gdir.agents plugin, issue 24)",
-    "gdir/presentation.py": "how the records are shown (labels, colours, order, titles), keyed by name",
     "gdir/experiments.py": "the paper's grid: which cells feed which table and figure",
     "gdir/claims/*.py": "the claims' sentences and the cells each claim reads",
     "gdir/quirks.py": "the paper's quirks and the cells each touches",
+}
+#: Literals a module may still spell, exactly these and no other, and why.  gdir/cell.py is in
+#: every Algorithm 4 cell's code hash, and the committed results were computed with its bytes as
+#: they are: its re-exported lists ask the registry by family name.  The test fails when an entry
+#: is no longer needed, so the next edit of cell.py removes it.
+PENDING = {
+    "gdir/cell.py": {"tabular", "go-explore", "ppo"},
 }
 ID = re.compile(r"[a-z0-9]+(?:-[a-z0-9]+)*")
 
@@ -99,6 +103,10 @@ def _modules() -> list[str]:
 @pytest.mark.parametrize("rel", [m for m in _modules() if not _allowed(m)])
 def test_no_module_spells_a_family_or_agent_name(rel):
     found = offences((REPO / rel).read_text(), _names())
+    pending = PENDING.get(rel, set())
+    if pending:
+        assert {text for _, text, _ in found} >= pending, f"{rel}: PENDING lists names it no longer spells"
+        found = [f for f in found if f[1] not in pending]
     assert not found, f"{rel} spells registry names (take them from gdir.registry): " + "; ".join(
         f"line {line}: {text!r} ({name})" for line, text, name in found
     )

@@ -119,14 +119,12 @@ def test_plugin_cells_run_and_record_the_plugins_code(site, results):
     code = f"""
 import json, sys
 from pathlib import Path
-from gdir import key
-from gdir.experiments import parse_cell
-from gdir.fidelity import PAPER
+from gdir.experiments import parse_cell, cell_modules, code_hash
 out = {{}}
 for p in sorted(Path({str(results)!r}).glob("**/*.json")):
     doc = json.loads(p.read_text())
     cell = parse_cell(doc["cell"]["id"])
-    out[cell.id] = [key.stale_reason(p, cell, PAPER) is None, "byo_pkg/envs.py" in doc["provenance"]["key"]["modules"],
+    out[cell.id] = [doc["provenance"]["code_hash"] == code_hash(cell), "byo_pkg/envs.py" in cell_modules(cell),
                     doc["summary"]["solve_count"]]
 print(json.dumps(out))
 """

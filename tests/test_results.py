@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 from conftest import run_gdir
-from synthetic import current_provenance, result_doc, write_result
+from synthetic import result_doc, write_result
 
 from gdir import experiments as ex
 from gdir.results import ResultError, load_result, result_path
@@ -239,6 +239,7 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
     kept: the table rule fails and shows the one line (Snakemake's error block around it, no
     Python traceback).  Every result records the current code hash, so no cell job is planned
     (an unreadable file would be recomputed by the cell rule instead)."""
+    from gdir.cell import code_hash
 
     for name in ("Snakefile", "workflow", "gdir"):
         src = ROOT / name
@@ -249,7 +250,7 @@ def test_snakemake_table_rule_prints_the_line(tmp_path):
     shutil.copytree(ROOT / "paper_tables" / "published", tmp_path / "paper_tables" / "published")
     for _, cell in ex.table_rows(27):
         doc = write_result(tmp_path / "results", cell, 100, 1, 5, 10.0, 10, 10)
-        doc["provenance"] = current_provenance(doc["cell"], doc["fidelity"])
+        doc["provenance"]["code_hash"] = code_hash(cell)
         if cell.id == CID:
             doc["runs_detail"][5]["steps"] += 3  # summary kept
         result_path(tmp_path / "results", cell.id).write_text(json.dumps(doc))

@@ -73,10 +73,14 @@ def _shard_cells(cwd: Path, text: str) -> list[str]:
 
 
 def _stale(cwd: Path, cells) -> set[str]:
-    from gdir.fidelity import PAPER
-    from gdir.key import stale_reason
+    from gdir.cell import code_hash
 
-    return {c.id for c in cells if stale_reason(cwd / "results" / f"{c.id}.json", c, PAPER, root=cwd) is not None}
+    return {
+        c.id
+        for c in cells
+        if json.loads((cwd / "results" / f"{c.id}.json").read_text())["provenance"].get("code_hash")
+        != code_hash(c, cwd)
+    }
 
 
 def test_robustness_plans_seeds_of_seed_dependent_cells_and_instances_in_one_pass(tmp_path):

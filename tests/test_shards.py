@@ -150,11 +150,15 @@ def planned(cwd: Path, text: str) -> tuple[dict[str, list[str]], list[str]]:
 
 
 def _to_compute(cwd: Path, cells) -> set[str]:
-    """Cells whose result is missing or stale under the copy's code (gdir.key.stale_reason)."""
-    from gdir.fidelity import PAPER
-    from gdir.key import stale_reason
+    """Cells whose result is missing or records another code hash than the copy's code."""
+    from gdir.cell import code_hash
 
-    return {c.id for c in cells if stale_reason(cwd / "results" / f"{c.id}.json", c, PAPER, root=cwd) is not None}
+    out = set()
+    for c in cells:
+        path = cwd / "results" / f"{c.id}.json"
+        if not path.exists() or json.loads(path.read_text())["provenance"].get("code_hash") != code_hash(c, cwd):
+            out.add(c.id)
+    return out
 
 
 def _assert_partition(shards: dict[str, list[str]], expected: set[str]) -> None:

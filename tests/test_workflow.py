@@ -1,4 +1,4 @@
-"""The Snakemake DAG: the default profile is read; cells are stale by content (the observed key), not
+"""The Snakemake DAG: the default profile is read; cells are stale by content (code hash), not
 by modification time; PPO sets cannot be forced; one table plans only its cells.  Cells a table
 needs are planned in shards (rule `shard`, tests/test_shards.py), a result file named as a
 target as a job of rule `cell`: the planned cells are both.
@@ -130,7 +130,7 @@ def test_sources_newer_than_results_plan_no_cell_job(project):
 def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
     module = project / "gdir" / "agents" / "go_explore.py"
     original = module.read_bytes()
-    module.write_bytes(original + b"\n_EDITED = 1\n")  # one statement (a comment stales nothing)
+    module.write_bytes(original.replace(b"\n", b"\n#", 1))  # one character
     try:
         out = _dry_run(project, "all")
     finally:
@@ -147,7 +147,7 @@ def test_editing_go_explore_plans_exactly_the_go_explore_cells(project):
 def test_editing_an_environment_module_plans_exactly_its_cells(project):
     hanoi = project / "gdir" / "envs" / "hanoi.py"
     original = hanoi.read_text()
-    hanoi.write_text(original + "\n_EDITED = 1\n")
+    hanoi.write_text(original + "\n# an edit\n")
     try:
         out = _dry_run(project, "all")
     finally:

@@ -27,16 +27,3 @@ extra_envs: [minigrid-doorkey-8x8, minigrid-fourrooms, minigrid-multiroom-n4-s5,
 # Acrobot: its cells are costly (measured ~16 s per cell in `gdir run-many`, 4.8-42 s by agent;
 # its full 20-seed, 20-instance grid would be ~2.3 CPU-hours), the discrete envs' ~0.1 s.
 beyond_limits: {acrobot: {seeds: 3, instances: 3}}
-# How good must the guide be? (`snakemake -j2 guides`, outside `all`; issue 24, gdir/guide_study.py.)
-# The paper's three GDIR agents (replay on) under each guide of `guides` that applies to each env
-# id of `guides_envs` (gdir/guides.py: offset-K and offset-d4/d2 a decoy goal K steps or a quarter
-# or half of the diameter away, noise-P Gaussian noise of P % of the guide's range, true the
-# breadth-first distance, inverted; a user's guide through the entry-point group gdir.guides),
-# over the robustness grid's seeds and instances, capped per env id by `guides_limits` as
-# `beyond_limits` caps the beyond grid ({seeds: S, instances: I}; null lifts a cap).  The exact
-# guide and no guide are the paper's own cells.  Quote "true" (YAML would read a boolean).
-guides_envs: [unwalled-maze-10, unwalled-maze-20, unwalled-maze-50, walled-maze-10, walled-maze-20, walled-maze-50, minigrid-doorkey-8x8, minigrid-fourrooms, minigrid-multiroom-n4-s5, frozenlake-8x8, hanoi-3]
-guides: [offset-0, offset-1, offset-2, offset-4, offset-8, offset-d4, offset-d2, noise-10, noise-30, noise-100, "true", inverted]
-# Caps for the cost of the grid (an estimate from the paper cells' recorded CPU seconds, 0.01-0.6 s
-# per cell: to be measured when the grid is computed).
-guides_limits: {walled-maze-50: {seeds: 10, instances: 0}, unwalled-maze-50: {seeds: 10, instances: 10}}

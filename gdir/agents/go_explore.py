@@ -272,26 +272,45 @@ def make_random_range(cell, fidelity: Fidelity = PAPER) -> GoExploreAgent:
 
 
 def _register() -> None:
-    from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
+    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
 
-    # Labels, colours, accents and order: gdir/presentation.py (no cell's computation imports it).
-    register_agent_family(AgentFamily(name="go-explore"))
+    register_agent_family(
+        AgentFamily(
+            name="go-explore",
+            label="Go-Explore",
+            modules=("gdir/agents/go_explore.py", "gdir/agents/replay.py", "gdir/agents/trajectory.py"),
+            common=ALGORITHM4_MODULES,
+            order=2,
+        )
+    )
+    colours = {"go-explore": "#9467bd", "go-explore-count": "#1f77b4", "explore-count": "#d62728"}
+    labels = {"go-explore": "Go-Explore", "go-explore-count": "Go-Explore-Count", "explore-count": "Explore-Count"}
+    order = 6
     for variant in VARIANTS:
         for gdir in (False, True):
+            name = f"{variant}-gdir" if gdir else variant
             register_agent(
                 AgentSpec(
-                    f"{variant}-gdir" if gdir else variant,
+                    name,
                     "go-explore",
+                    labels[variant] + (" GDIR" if gdir else ""),
+                    colours[variant],
+                    order,
                     replay=True,
                     gdir=gdir,
                     base=variant if gdir else None,
+                    accent="#ff7f0e" if name == "explore-count-gdir" else None,
                     make=make_variant,
                 )
             )
+            order += 1
     register_agent(
         AgentSpec(
             "explore-count-random-R",
             "go-explore",
+            "Explore-Count random [-{R},0]",
+            "k",
+            order,
             replay=True,
             base="explore-count",
             make=make_random_range,

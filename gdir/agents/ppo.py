@@ -9,16 +9,9 @@ hyperparameters.  Observation: the binned state (``ppo-discrete``) or the raw st
 PPO notebook has no such variant; ours reuses the environment's repeated-action step).
 
 Seeding: set k is seeded with k through SB3's ``seed`` argument at construction (Python's
-``random``, numpy's global generator, torch, the action space and the environment).  The
-authors seeded after building the model (their policy initialisation was unseeded): their sets
-are not repeatable.
-
-Repeatable across machines: torch runs one thread, on a pinned CPU kernel set
-(:data:`KERNEL_PIN`, set in the environment before torch is first imported): ATen's scalar
-kernels (``ATEN_CPU_CAPABILITY=default``, not the AVX2 or AVX-512 ones the processor would
-choose), MKL's conditional numerical reproducibility in its compatible mode and oneDNN held
-to SSE4.1, so that a set gives the same runs on any x86-64 machine.  The pin is recorded in
-the result's provenance (``machine.torch_pin``, with the capability torch reports).
+``random``, numpy's global generator, torch, the action space and the environment), and torch
+runs one thread, so a set is repeatable on the same versions.  The authors seeded after
+building the model (their policy initialisation was unseeded): their sets are not repeatable.
 """
 
 from __future__ import annotations
@@ -33,38 +26,6 @@ from gdir.summary import SCHEMA
 MAX_RUNS = 100
 LEARN_TIMESTEPS = 200
 
-#: The CPU kernel set a PPO set runs on: environment variables read by torch, MKL and oneDNN.
-KERNEL_PIN = {
-    "ATEN_CPU_CAPABILITY": "default",
-    "MKL_CBWR": "COMPATIBLE",
-    "ONEDNN_MAX_CPU_ISA": "SSE41",
-    "OMP_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-}
-#: What ``torch.backends.cpu.get_cpu_capability()`` reports under the pin.
-PINNED_CAPABILITY = "DEFAULT"
-
-
-def import_pinned_torch():
-    """torch, imported under :data:`KERNEL_PIN`; a RuntimeError if it was imported before
-    under another kernel set (the pin only takes effect before torch's first import)."""
-    import os
-    import sys
-
-    fresh = "torch" not in sys.modules
-    if fresh:
-        os.environ.update(KERNEL_PIN)
-    import torch
-
-    capability = torch.backends.cpu.get_cpu_capability()
-    if capability != PINNED_CAPABILITY:
-        raise RuntimeError(
-            f"torch runs CPU kernels {capability!r}, not the pinned {PINNED_CAPABILITY!r}: it was imported"
-            " before the PPO pin (gdir.agents.ppo.KERNEL_PIN); compute PPO sets in a fresh process (gdir run)"
-        )
-    torch.set_num_threads(1)
-    return torch
-
 
 def make_gym_env(env_id: str, observation: str):
     """A gymnasium ``Env`` with the paper's rules, for SB3 (``observation``: binned or raw)."""
@@ -78,16 +39,11 @@ def make_gym_env(env_id: str, observation: str):
         def __init__(self) -> None:
             self.base = build_env(env_id)
             raw = self.base._unwrapped.observation_space
-            # The observation is the state the environment gives (Acrobot's four angles and
-            # velocities, not its six-value gymnasium observation), binned or raw.
-            shape = np.asarray(self.base.start_state()).shape
             if observation == "binned":
                 cap = float(self.base.cap)
-                self.observation_space = gym.spaces.Box(-cap, cap, shape=shape, dtype=np.float32)
-            elif raw.shape == shape:
-                self.observation_space = raw
+                self.observation_space = gym.spaces.Box(-cap, cap, shape=raw.shape, dtype=np.float32)
             else:
-                self.observation_space = gym.spaces.Box(-np.inf, np.inf, shape=shape, dtype=np.float32)
+                self.observation_space = raw
             self.action_space = gym.spaces.Discrete(len(self.base.actions))
             self.ep = None
 
@@ -128,12 +84,13 @@ def evaluate_episode(model, env) -> tuple[float, int]:
 
 def run_ppo_cell(cell, max_runs: int | None = None) -> dict:
     """One PPO set (trial k = set k): runs until the first solve, at most ``max_runs``."""
-    import_pinned_torch()
+    import torch
     from stable_baselines3 import PPO
 
     from gdir.evaluate import cell_record
     from gdir.summary import summarise
 
+    torch.set_num_threads(1)
     observation = "binned" if cell.agent == "ppo-discrete" else "raw"
     budget = min(cell.runs, MAX_RUNS) if max_runs is None else max_runs
     train_env = make_gym_env(cell.env, observation)

@@ -136,18 +136,28 @@ def make_q(cell, fidelity) -> QAgent:
 
 
 def _register() -> None:
-    from gdir.registry import AgentFamily, AgentSpec, register_agent, register_agent_family
+    from gdir.registry import ALGORITHM4_MODULES, AgentFamily, AgentSpec, register_agent, register_agent_family
 
-    # Labels, colours and order: gdir/presentation.py (no cell's computation imports it).
-    register_agent_family(AgentFamily(name="tabular"))
-    for name, make, test in (
-        ("random", make_random, False),
-        ("td-train", make_td, False),
-        ("td-test", make_td, True),
-        ("q-train", make_q, False),
-        ("q-test", make_q, True),
+    register_agent_family(
+        AgentFamily(
+            name="tabular",
+            label="Tabular",
+            modules=("gdir/agents/tabular.py", "gdir/agents/trajectory.py"),
+            common=ALGORITHM4_MODULES,
+            order=1,
+        )
+    )
+    for order, (name, label, colour, make, test) in enumerate(
+        (
+            ("random", "Random", "#7f7f7f", make_random, False),
+            ("td-train", "TD-Learning (Train)", "#bcbd22", make_td, False),
+            ("td-test", "TD-Learning (Test)", "#17becf", make_td, True),
+            ("q-train", "Q-Learning (Train)", "#8c564b", make_q, False),
+            ("q-test", "Q-Learning (Test)", "#e377c2", make_q, True),
+        ),
+        start=1,
     ):
-        register_agent(AgentSpec(name, "tabular", make=make, train_first=test))
+        register_agent(AgentSpec(name, "tabular", label, colour, order, make=make, train_first=test))
 
 
 _register()

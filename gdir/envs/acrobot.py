@@ -92,7 +92,6 @@ def register() -> None:
     """Register the Acrobot family (the entry point ``acrobot``)."""
     from gdir.registry import EnvFamily, InstanceSuffix, register_env
 
-    # Labels and the words of the listings: gdir/presentation.py (no cell's computation imports it).
     register_env(
         EnvFamily(
             name="acrobot",
@@ -100,8 +99,10 @@ def register() -> None:
             parse=parse_id,
             build=build,
             kind="continuous",
+            label="Acrobot",
+            gdir="-cos(theta1) - cos(theta1 + theta2) - 1",
             modules=("gdir/envs/classic.py", "gdir/envs/acrobot.py"),
-            instance=InstanceSuffix("s"),
+            instance=InstanceSuffix("s", "the start state: where gymnasium's own reset(seed=S) puts it"),
             examples=("acrobot",),
         )
     )

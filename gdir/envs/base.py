@@ -16,59 +16,14 @@ An *episode* is a mutable environment instance.  Every environment honours:
 
 Discrete environments are deterministic graphs: a :class:`Graph` names the start node, the
 successors of a node, its key, its extrinsic reward, whether it ends the episode and its GDIR.
-
-The contract of a graph (:data:`RULES`) is checked while it computes, once per state, the first
-time the graph's caches meet it (:meth:`Graph.check_state`): the reward is 0 or 1 and the same
-on every call, a reward of 1 ends the episode, the GDIR is finite, the start is neither a goal
-nor an end and the step limit is a positive integer.  A breach raises :class:`ContractError`,
-one line naming the environment, the state and the rule, before any number is produced.
-``gdir check-env`` walks a graph against the same rules and a few that cost more.
 """
 
 from __future__ import annotations
 
-import math
-import operator
 from collections import deque
 from collections.abc import Hashable
 from dataclasses import dataclass
 from typing import Any
-
-#: The contract of a :class:`Graph`, rule name -> the rule in words.  The first six are checked
-#: inside every compute (:meth:`Graph.check_state`, :meth:`Graph.check_start`); ``gdir
-#: check-env`` checks them all.
-RULES = {
-    "reward": "the reward is 0 or 1",
-    "stable-reward": "the reward of a state is the same on every call",
-    "goal-ends": "a goal (reward 1) ends the episode",
-    "gdir-finite": "the GDIR is a finite number",
-    "start": "the start is neither a goal nor an end",
-    "step-limit": "the step limit is a positive integer",
-    "stable-successors": "the successors of a state are the same on every call, in the same order",
-    "instances-differ": "the instances of an environment differ from each other",
-}
-
-
-def _short(value: Any, limit: int = 80) -> str:
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-class ContractError(ValueError):
-    """An environment that breaks the contract (:data:`RULES`): one line naming the
-    environment, the state and the rule.  Its arguments survive pickling."""
-
-    one_line = True
-    """Its message is the whole explanation: a failed cell shows it without a traceback."""
-
-    def __init__(self, env: str, state: Any, rule: str, detail: str = "") -> None:
-        super().__init__(env, state, rule, detail)
-        self.env, self.state, self.rule, self.detail = env, state, rule, detail
-
-    def __str__(self) -> str:
-        where = "" if self.state is None else f" at state {_short(self.state)}"
-        detail = f" ({self.detail})" if self.detail else ""
-        return f"env {self.env!r} breaks the contract{where}: {RULES.get(self.rule, self.rule)}{detail}"
 
 
 @dataclass(frozen=True)
@@ -105,9 +60,6 @@ class Graph:
         self._outcomes: dict[Hashable, tuple[tuple[int, Hashable, int, float, None], ...]] = {}
         self._trans: dict[Hashable, dict] = {}
         self._valid: dict[Hashable, tuple[int, ...]] = {}
-        self._checked: set[Hashable] = set()
-        """States that passed :meth:`check_state`."""
-        self._start_checked = False
 
     # --- to implement -------------------------------------------------------------------
     def _successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
@@ -124,55 +76,6 @@ class Graph:
 
     def gdir_of(self, node: Hashable) -> float:
         raise NotImplementedError
-
-    # --- the contract -----------------------------------------------------------------------
-    def breach(self, state: Any, rule: str, detail: str = "") -> ContractError:
-        """The :class:`ContractError` of ``rule`` broken at ``state`` by this environment."""
-        return ContractError(self.env_id or type(self).__name__, state, rule, detail)
-
-    def check_state(self, node: Hashable) -> None:
-        """Check one state against the per-state rules of :data:`RULES` (raises :class:`ContractError`).
-
-        Called once per state by the caches below, the first time they meet it; the reward is
-        asked twice, so that one that changes between calls is caught.
-        """
-        goal = self.goal_of(node)
-        if goal != 0 and goal != 1:
-            raise self.breach(node, "reward", f"reward {goal!r}")
-        again = self.goal_of(node)
-        if again != goal:
-            raise self.breach(node, "stable-reward", f"reward {goal!r}, then {again!r}")
-        if goal == 1 and not self.terminal_of(node):
-            raise self.breach(node, "goal-ends", "reward 1 but the episode goes on")
-        gdir = self.gdir_of(node)
-        try:
-            finite = math.isfinite(gdir)
-        except TypeError:
-            finite = False
-        if not finite:
-            raise self.breach(node, "gdir-finite", f"GDIR {gdir!r}")
-        self._checked.add(node)
-
-    def check_start(self) -> None:
-        """Check the step limit and the start (the ``start`` rule and the per-state rules)."""
-        limit = getattr(self, "step_limit", None)
-        try:
-            positive = not isinstance(limit, bool) and operator.index(limit) >= 1
-        except TypeError:
-            positive = False
-        if not positive:
-            raise self.breach(None, "step-limit", f"step limit {limit!r}")
-        start = self.start
-        self.check_state(start)
-        if self.goal_of(start) or self.terminal_of(start):
-            raise self.breach(start, "start", "the episode would end before its first step")
-        self._start_checked = True
-
-    def _check_new(self, succ) -> None:
-        checked = self._checked
-        for _, n in succ:
-            if n not in checked:
-                self.check_state(n)
 
     # --- shared ---------------------------------------------------------------------------
     def successors(self, node: Hashable) -> tuple[tuple[int, Hashable], ...]:
@@ -197,10 +100,9 @@ class Graph:
         """
         trans = self._trans.get(node)
         if trans is None:
-            succ = self.successors(node)
-            self._check_new(succ)
             trans = self._trans[node] = {
-                a: (n, self.key_of(n), self.goal_of(n), self.terminal_of(n), self._plain_outcomes(n)) for a, n in succ
+                a: (n, self.key_of(n), self.goal_of(n), self.terminal_of(n), self._plain_outcomes(n))
+                for a, n in self.successors(node)
             }
         return trans
 
@@ -213,18 +115,14 @@ class Graph:
         """Cached lookahead of a node reached with reward 0 and not done."""
         out = self._outcomes.get(node)
         if out is None:
-            succ = self.successors(node)
-            self._check_new(succ)
             out = self._outcomes[node] = tuple(
-                (a, self.key_of(n), self.goal_of(n), self.gdir_of(n), None) for a, n in succ
+                (a, self.key_of(n), self.goal_of(n), self.gdir_of(n), None) for a, n in self.successors(node)
             )
         return out
 
     def reset(self) -> GraphEpisode:
-        """A fresh episode at the start state (the start and the step limit checked the first time)."""
+        """A fresh episode at the start state."""
         start = self.start
-        if not self._start_checked:
-            self.check_start()
         return GraphEpisode(
             self,
             start,

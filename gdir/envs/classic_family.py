@@ -1,8 +1,10 @@
 """The registry records of Cart Pole and Mountain Car (Table 7).
 
-They live here, not in :mod:`gdir.envs.classic`, so that listing or parsing the env ids
-imports neither gymnasium nor numpy: the builders are named by strings, imported when an
-environment is built.
+They live here, not in :mod:`gdir.envs.classic`, because the PPO sets' code hash covers that
+module byte for byte (``gdir/summary.py``, ``gdir/envs/classic.py``, ``gdir/agents/ppo.py``:
+1.7 CPU-hours to recompute): declaring the families there would change it.  The PPO agent
+family hashes no grammar module (:attr:`gdir.registry.AgentFamily.grammar`), so this module is
+part of the code hash of the Algorithm 4 cells on these environments only.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import re
 from gdir.registry import EnvFamily, EnvIdError, InstanceSuffix, register_env
 
 _N = r"(0|[1-9][0-9]*)"
-_START = InstanceSuffix("s")
+_START = InstanceSuffix("s", "the start state: where gymnasium's own reset(seed=S) puts it instead of the forced start")
 
 
 def parse_cartpole(env_id: str) -> tuple | None:
@@ -52,7 +54,6 @@ def build_mountaincar(params: tuple, instance: int):
     return MountainCar(*params)
 
 
-# Labels, order, titles and the words of Table 7: gdir/presentation.py (no cell's computation imports it).
 register_env(
     EnvFamily(
         name="cartpole",
@@ -60,8 +61,14 @@ register_env(
         parse=parse_cartpole,
         build=build_cartpole,
         kind="continuous",
+        label="Cart Pole",
+        gdir="-0.5|x_c|/2.4 - 0.5|p_theta|/0.2095",
         modules=("gdir/envs/classic.py",),
+        order=5,
         instance=_START,
+        instance_modules=("gdir/envs/instances.py",),
+        env_label=lambda p: f"Cart Pole {p[0]}{'R' if p[1] else ''}",
+        env_title=lambda p: f"Cart Pole with {p[0]} timesteps{' and repeated states' if p[1] else ''} (binary reward)",
         fields=lambda p: {"size": p[0], "repeated": p[1]},
         examples=("cartpole-50", "cartpole-50r", "cartpole-100", "cartpole-100r", "cartpole-175", "cartpole-175r"),
     )
@@ -73,8 +80,16 @@ register_env(
         parse=parse_mountaincar,
         build=build_mountaincar,
         kind="continuous",
+        label="Mountain Car",
+        gdir="x - 0.5",
         modules=("gdir/envs/classic.py",),
+        order=6,
         instance=_START,
+        instance_modules=("gdir/envs/instances.py",),
+        env_label=lambda p: "Mountain Car" + (" (repeated actions)" if p[0] else ""),
+        env_title=lambda p: (
+            "Mountain Car with 10 repeated actions (binary reward)" if p[0] else "Mountain Car (binary reward)"
+        ),
         fields=lambda p: {"repeated": p[0]},
         examples=("mountaincar", "mountaincar-repeat"),
     )

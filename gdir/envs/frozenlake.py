@@ -88,6 +88,10 @@ def build(params: tuple, instance: int) -> FrozenLake:
     return FrozenLake(params[0], instance)
 
 
+def env_label(params: tuple) -> str:
+    return f"FrozenLake {params[0]}x{params[0]}"
+
+
 def fields(params: tuple) -> dict:
     return {"size": params[0]}
 
@@ -96,7 +100,6 @@ def register() -> None:
     """Register the FrozenLake family (the entry point ``frozenlake``)."""
     from gdir.registry import EnvFamily, InstanceSuffix, register_env
 
-    # Labels and the words of the listings: gdir/presentation.py (no cell's computation imports it).
     register_env(
         EnvFamily(
             name="frozenlake",
@@ -104,8 +107,13 @@ def register() -> None:
             parse=parse_id,
             build=build,
             kind="discrete",
+            label="FrozenLake",
+            gdir="-(Manhattan distance of agent to goal)/(2N-2)",
             modules=("gdir/envs/gym_graph.py", "gdir/envs/frozenlake.py"),
-            instance=InstanceSuffix("l", check_reachable=True),
+            instance=InstanceSuffix(
+                "l", "the map: gymnasium's generate_random_map(size=N, seed=S)", check_reachable=True
+            ),
+            env_label=env_label,
             fields=fields,
             examples=("frozenlake-8x8",),
         )

@@ -82,7 +82,6 @@ def parse_id(env_id: str) -> tuple | None:
 def _register() -> None:
     from gdir.registry import EnvFamily, register_env
 
-    # Labels, order, titles and the words of Table 6: gdir/presentation.py (no cell's computation imports it).
     register_env(
         EnvFamily(
             name="hanoi",
@@ -90,7 +89,12 @@ def _register() -> None:
             parse=parse_id,
             build=lambda p, instance: Hanoi(*p),
             kind="discrete",
+            label="Towers of Hanoi",
+            gdir="(Number of disks matching goal state - N)/N",
             modules=("gdir/envs/hanoi.py",),
+            order=3,
+            env_label=lambda p: f"Towers of Hanoi {p[0]}",
+            env_title=lambda p: f"Towers of Hanoi with {p[0]} disks",
             fields=lambda p: {"size": p[0]},
             examples=("hanoi-3", "hanoi-7"),
         )

@@ -5,7 +5,8 @@ The paper forces one start state (Cart Pole all zeros, Mountain Car (-0.5, 0)). 
 ``reset(seed=S)`` puts it (Cart Pole: each value uniform in [-0.05, 0.05]; Mountain Car:
 position uniform in [-0.6, -0.4], velocity 0); everything else is the paper's environment.
 
-Only the cells of an instance id load this module (and so have it in their key, :mod:`gdir.key`).
+Kept out of :mod:`gdir.envs.classic` so that the PPO sets, which depend on that module, keep
+their code hash; only cells of an instance id depend on this module (:func:`gdir.cell.cell_modules`).
 """
 
 from __future__ import annotations

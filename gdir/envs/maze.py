@@ -172,15 +172,20 @@ def parse_walled(env_id: str) -> tuple | None:
 def _register() -> None:
     from gdir.registry import EnvFamily, InstanceSuffix, register_env
 
-    # Labels, order, titles and the words of Table 6: gdir/presentation.py (no cell's computation imports it).
-    common = dict(kind="discrete", modules=("gdir/envs/maze.py",), fields=lambda p: {"size": p[0]})
+    gdir = "-(Manhattan distance of agent to door)/(Height+Width-2)"
+    common = dict(kind="discrete", gdir=gdir, modules=("gdir/envs/maze.py",), fields=lambda p: {"size": p[0]})
     register_env(
         EnvFamily(
             name="unwalled-maze",
             pattern="unwalled-maze-N",
             parse=parse_unwalled,
             build=lambda p, instance: UnwalledMaze(p[0], layout_seed=instance),
-            instance=InstanceSuffix("l", check_reachable=True),
+            label="Unwalled Maze",
+            order=1,
+            instance=InstanceSuffix(
+                "l", "the brick layout: bricks drawn from a generator seeded with S instead of 1", check_reachable=True
+            ),
+            env_label=lambda p: f"Unwalled Maze {p[0]}x{p[0]}",
             examples=("unwalled-maze-10", "unwalled-maze-20", "unwalled-maze-100"),
             **common,
         )
@@ -191,6 +196,9 @@ def _register() -> None:
             pattern="walled-maze-N",
             parse=parse_walled,
             build=lambda p, instance: WalledMaze(p[0]),
+            label="Walled Maze",
+            order=2,
+            env_label=lambda p: f"Walled Maze {p[0]}x{p[0]}",
             examples=("walled-maze-10", "walled-maze-20", "walled-maze-100"),
             **common,
         )

@@ -178,6 +178,14 @@ def build_multiroom(params: tuple, instance: int) -> MiniGridGraph:
     )
 
 
+def label_doorkey(params: tuple) -> str:
+    return f"MiniGrid DoorKey {params[0]}x{params[0]}"
+
+
+def label_multiroom(params: tuple) -> str:
+    return f"MiniGrid MultiRoom N{params[0]}-S{params[1]}"
+
+
 def fields_doorkey(params: tuple) -> dict:
     return {"size": params[0]}
 
@@ -187,20 +195,23 @@ def fields_multiroom(params: tuple) -> dict:
 
 
 _MODULES = ("gdir/envs/gym_graph.py", "gdir/envs/minigrid_envs.py")
+_GDIR = "-(Manhattan distance of agent to goal)/(Width+Height-6)"
 
 
 def register() -> None:
     """Register the MiniGrid families (the entry point ``minigrid``)."""
     from gdir.registry import EnvFamily, InstanceSuffix, register_env
 
-    # Labels and the words of the listings: gdir/presentation.py (no cell's computation imports it).
-    common = dict(kind="discrete", modules=_MODULES, instance=InstanceSuffix("l"))
+    layout = InstanceSuffix("l", "the layout and start: MiniGrid's reset(seed=S) (the plain id: seed 1)")
+    common = dict(kind="discrete", gdir=_GDIR, modules=_MODULES, instance=layout)
     register_env(
         EnvFamily(
             name="minigrid-doorkey",
             pattern="minigrid-doorkey-NxN",
             parse=parse_doorkey,
             build=build_doorkey,
+            label="MiniGrid DoorKey",
+            env_label=label_doorkey,
             fields=fields_doorkey,
             examples=("minigrid-doorkey-8x8",),
             **common,
@@ -212,6 +223,7 @@ def register() -> None:
             pattern="minigrid-fourrooms",
             parse=parse_fourrooms,
             build=build_fourrooms,
+            label="MiniGrid FourRooms",
             examples=("minigrid-fourrooms",),
             **common,
         )
@@ -222,6 +234,8 @@ def register() -> None:
             pattern="minigrid-multiroom-nN-sS",
             parse=parse_multiroom,
             build=build_multiroom,
+            label="MiniGrid MultiRoom",
+            env_label=label_multiroom,
             fields=fields_multiroom,
             examples=("minigrid-multiroom-n2-s4", "minigrid-multiroom-n4-s5"),
             **common,

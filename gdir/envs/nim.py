@@ -93,7 +93,6 @@ def parse_id(env_id: str) -> tuple | None:
 def _register() -> None:
     from gdir.registry import EnvFamily, register_env
 
-    # Labels, order, titles and the words of Table 6: gdir/presentation.py (no cell's computation imports it).
     register_env(
         EnvFamily(
             name="nim",
@@ -101,7 +100,12 @@ def _register() -> None:
             parse=parse_id,
             build=lambda p, instance: Nim(*p),
             kind="discrete",
+            label="Nim",
+            gdir="-Matchsticks remaining after move/N",
             modules=("gdir/envs/nim.py",),
+            order=4,
+            env_label=lambda p: f"Nim {p[0]}" + ("" if p[1] == 3 else f"-k{p[1]}"),
+            env_title=lambda p: f"Nim with {p[0]} matches" + ("" if p[1] == 3 else f" (remove 1-{p[1]})"),
             fields=lambda p: {"size": p[0]},
             examples=("nim-11", "nim-21", "nim-1001"),
         )

@@ -14,6 +14,7 @@ from gdir.agents.trajectory import to_list
 from gdir.cell import RUNS, Cell
 from gdir.experiments import PAPER_MAZES, PATH_AGENTS
 from gdir.fidelity import PAPER
+from gdir.sources import compiled_code_hash
 
 __all__ = ["PAPER_MAZES", "PATH_AGENTS", "best_paths", "record_runs", "shortest_path", "walk", "write_paths"]
 
@@ -87,7 +88,7 @@ def shortest_path(env) -> list[int]:
 def best_paths(env_id: str, agents=PATH_AGENTS, fidelity=PAPER, runs: int = RUNS) -> dict:
     """The path document of a maze: per agent its runs and best solving path, and the BFS path.
 
-    ``agents[a]``: ``cell``, ``runs``
+    ``agents[a]``: ``cell``, ``code_hash`` (of the code that computed the runs), ``runs``
     (``[solved, steps]`` per run), ``best_run`` (1-based, the first run with the fewest steps
     among solved runs; None if none solved), ``steps`` and ``nodes`` (row * N + column) of that
     run.  ``bfs``: ``steps``, ``nodes``.
@@ -102,6 +103,7 @@ def best_paths(env_id: str, agents=PATH_AGENTS, fidelity=PAPER, runs: int = RUNS
         solved = [(r["steps"], i) for i, r in enumerate(records) if r["solved"]]
         entry = {
             "cell": cell.id,
+            "code_hash": compiled_code_hash(cell),
             "runs": [[r["solved"], r["steps"]] for r in records],
             "best_run": None,
             "steps": None,

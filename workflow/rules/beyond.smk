@@ -14,9 +14,7 @@
 # shard, reader `beyond` of the planner).  `gdir beyond` renders paper_tables/beyond.{md,tex} and
 # paper_figures/beyond.{png,pdf}; it fails, naming the cell, when one is missing (a cell planned
 # seed-invariant whose recomputed trial 0 draws random numbers: run the command again).  Without
-# extra envs the outputs say so and no result is read.  Options other than the shipped config's
-# (extra_envs, the seeds, instances and limits) write tagged outputs beside the shipped ones:
-# paper_tables-beyond-<digest>/, paper_figures-beyond-<digest>/ (common.smk BEYOND_TAG).
+# extra envs the outputs say so and no result is read.
 
 localrules:
     beyond,
@@ -25,14 +23,14 @@ localrules:
 
 rule beyond_outputs:
     output:
-        md=f"{TABLES}{BEYOND_TAG}/beyond.md",
-        tex=f"{TABLES}{BEYOND_TAG}/beyond.tex",
-        png=report(f"{FIGURES}{BEYOND_TAG}/beyond.png", caption="../report/beyond.rst", category="beyond the paper"),
-        pdf=f"{FIGURES}{BEYOND_TAG}/beyond.pdf",
-        code=code_record(f"{TABLES}{BEYOND_TAG}", "beyond"),
+        md=f"{TABLES}/beyond.md",
+        tex=f"{TABLES}/beyond.tex",
+        png=report(f"{FIGURES}/beyond.png", caption="../report/beyond.rst", category="beyond the paper"),
+        pdf=f"{FIGURES}/beyond.pdf",
+        code=code_record(TABLES, "beyond"),
     input:
         cells=beyond_inputs,
-        code=derived_code_inputs("beyond", code_record(f"{TABLES}{BEYOND_TAG}", "beyond"), *beyond_files()),
+        code=derived_code_inputs("beyond", code_record(TABLES, "beyond"), *beyond_files()),
     params:
         results=results_root,
         envs=" ".join(f"--env {e}" for e in EXTRA_ENVS),
@@ -45,7 +43,7 @@ rule beyond_outputs:
     conda:
         "../envs/gdir.yaml"
     log:
-        f"logs/beyond{TAG}{BEYOND_TAG}.log",
+        f"logs/beyond{TAG}.log",
     shell:
         "gdir beyond --results {params.results} {params.envs} --seeds {params.seeds} --instances {params.instances}"
         " {params.limits}"

@@ -17,6 +17,7 @@ rule cell:
     input:
         cell_code_inputs,
     params:
+        code_hash=cell_code_hash,
         fidelity=FIDELITY,
         runs=RUNS,
     wildcard_constraints:
@@ -69,6 +70,7 @@ if config["compute_ppo"]:
         input:
             cell_code_inputs,
         params:
+            code_hash=cell_code_hash,
             fidelity=FIDELITY,
             runs=RUNS,
         wildcard_constraints:

@@ -20,6 +20,7 @@ if RESULTS != CLEAN_RESULTS:
         input:
             clean_code_inputs,
         params:
+            code_hash=cell_code_hash,
             runs=ex.RUNS,
         wildcard_constraints:
             cell=NON_PPO_CELL_PATTERN,

@@ -6,7 +6,6 @@ from pathlib import Path
 
 from gdir import experiments as ex
 from gdir.fidelity import Fidelity
-from gdir.results import results_tag
 
 FIDELITY = Fidelity.parse(config["fidelity"]).name
 #: Env ids beyond the paper (config `extra_envs`): any registered family, a plugin's included
@@ -18,34 +17,8 @@ EXTRA_ENVS = [ex.extra_env(e) for e in config.get("extra_envs", [])]
 BEYOND_LIMITS = config.get("beyond_limits", {})
 ex.beyond_sizes(EXTRA_ENVS, config["robustness_seeds"], config["robustness_instances"], BEYOND_LIMITS)
 RUNS = config["runs"]
-
-
-def _options_tag(prefix, names):
-    """"" when the config's values of ``names`` are the shipped ones (workflow/config.yaml), else
-    ``-{prefix}-{digest}``: a run with other options writes tagged outputs beside the shipped ones."""
-    import hashlib
-
-    import yaml
-
-    shipped = yaml.safe_load(Path("workflow/config.yaml").read_text())
-    values = {n: config.get(n) for n in names}
-    if values == {n: shipped.get(n) for n in names}:
-        return ""
-    text = json.dumps(values, sort_keys=True, default=str)
-    return f"-{prefix}-{hashlib.sha256(text.encode()).hexdigest()[:8]}"
-
-
-#: Options of the derived analyses (the keys of their outputs with their code and inputs).
-ROBUSTNESS_OPTIONS = ("robustness_seeds", "robustness_instances")
-BEYOND_OPTIONS = ("extra_envs", "robustness_seeds", "robustness_instances", "beyond_limits")
-#: The guide study's options (workflow/rules/guides.smk): its envs, guides and per-env caps, and
-#: the robustness grid's seeds and instances it draws from.
-GUIDES_OPTIONS = ("guides_envs", "guides", "robustness_seeds", "robustness_instances", "guides_limits")
-ROBUSTNESS_TAG = _options_tag("robustness", ROBUSTNESS_OPTIONS)
-GUIDES_TAG = _options_tag("guides", GUIDES_OPTIONS)
-BEYOND_TAG = _options_tag("beyond", BEYOND_OPTIONS)
 DEFAULT = FIDELITY == "paper" and RUNS == ex.RUNS
-TAG = results_tag(FIDELITY, RUNS)
+TAG = "" if DEFAULT else f"-{FIDELITY.replace(':', '_').replace(',', '+')}-r{RUNS}"
 RESULTS = f"results{TAG}"
 TABLES = f"paper_tables{TAG}"
 CELL_PATTERN = r"[a-z0-9-]+/[a-z0-9-]+/(?:no-)?replay/trial-[0-9]+"
@@ -64,21 +37,20 @@ def result_file(cell):
     return f"{RESULTS}/{cell.id}.json"
 
 
-_STALE = {}
+_HASHES = {}
 
 
-def stale_reason_of(path, cell, fidelity=None):
-    """Why the result at ``path`` must be computed (None: current): gdir.key.stale_reason, the one
-    staleness rule of gdir run, run-many and the library, once per file and plan."""
-    from dataclasses import replace
+def code_hash_of(cell):
+    """gdir.cell.code_hash of a cell, computed once per set of modules."""
+    modules = ex.cell_modules(cell)
+    if modules not in _HASHES:
+        _HASHES[modules] = ex.code_hash(cell)
+    return _HASHES[modules]
 
-    from gdir.key import stale_reason
 
-    key = str(path)
-    if key not in _STALE:
-        fid = Fidelity.parse(fidelity or FIDELITY)
-        _STALE[key] = stale_reason(Path(path), replace(cell, runs=RUNS if fidelity is None else ex.RUNS), fid)
-    return _STALE[key]
+def cell_code_hash(wildcards):
+    """Content hash of the gdir modules the cell depends on (gdir.cell.cell_modules)."""
+    return code_hash_of(ex.parse_cell(wildcards.cell))
 
 
 _PROVENANCE = {}
@@ -96,52 +68,55 @@ def recorded_provenance(path):
     return _PROVENANCE[key]
 
 
-#: Stamps that stale results read (see cell_code_inputs; gitignored): one folder per planning
-#: process, made before Snakemake lists it.
+def recorded_code_hash(path):
+    """provenance.code_hash of an existing result file (None if unreadable or absent)."""
+    return recorded_provenance(path).get("code_hash")
+
+
+#: Stamps of code hashes whose cached results are stale (see cell_code_inputs; gitignored).
 CODE_STAMPS = "logs/code-changed"
 _STAMPED = {}
 
 
-def code_stamp(stale_result):
-    """logs/code-changed/<planned>/stamp: written once per Snakemake process (new content), and
+def code_stamp(current, stale_result):
+    """logs/code-changed/<hash>/stamp: written once per Snakemake process (new content), and
     newer than every stale result that reads it (even one with a time in the future).  A folder
-    of its own: Snakemake lists a folder once while it plans, and a file written later into a
-    listed folder reads as missing."""
-    if "stamp" not in _STAMPED:
-        planned = time.time_ns()
-        stamp = Path(CODE_STAMPS) / str(planned) / "stamp"
+    per hash: Snakemake lists a folder once while it plans, and a file written later into a
+    listed folder reads as missing (two stale cells of different code, one plan)."""
+    stamp = Path(CODE_STAMPS) / current / "stamp"
+    if current not in _STAMPED:
         stamp.parent.mkdir(parents=True, exist_ok=True)
         # Unique content: Snakemake also compares checksums of small inputs it has seen before.
-        stamp.write_text(f"results whose key is not what the code would compute now; planned at {planned}\n")
-        _STAMPED["stamp"] = stamp
-    stamp = _STAMPED["stamp"]
+        stamp.write_text(f"results recording another code hash than {current}; planned at {time.time_ns()}\n")
+        _STAMPED[current] = str(stamp)
     newest = stale_result.stat().st_mtime
     if stamp.stat().st_mtime <= newest:
         os.utime(stamp, (newest + 1, newest + 1))
-    return str(stamp)
+    return _STAMPED[current]
 
 
 def cell_code_inputs(wildcards):
-    """Invalidation by content: a cell is stale when its result's key is not what the code,
-    the versions and the cell record would give now (gdir.key.stale_reason).
+    """Invalidation by content: a cell is stale when its result was made by other code.
 
     A cell has no source files as inputs: their modification times say nothing (a checkout,
     a branch switch or `touch` changes them, and a fresh clone writes them in any order).
-    Instead, when the result exists and is stale, the cell reads a stamp written while
-    planning, newer than every result, so the cell reruns; otherwise it has no input and an
-    existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
+    Instead, when the result exists and its provenance.code_hash differs from the hash of the
+    modules the cell depends on now (gdir.cell.cell_modules), the cell reads a stamp written
+    while planning, newer than every result, so the cell reruns; otherwise it has no input and
+    an existing result is up to date.  Nothing comes from .snakemake/, so a fresh clone and a
     long-used checkout plan the same (the default profile sets `rerun-triggers: mtime`).
     """
     return stale_code_inputs(Path(f"{RESULTS}/{wildcards.cell}.json"), wildcards)
 
 
-def stale_code_inputs(path, wildcards, fidelity=None):
-    """The stamp a cached result at ``path`` reads when it is stale (cell_code_inputs)."""
+def stale_code_inputs(path, wildcards):
+    """The stamp a cached result at ``path`` reads when other code made it (cell_code_inputs)."""
     if not path.exists():
         return []
-    if stale_reason_of(path, ex.parse_cell(wildcards.cell), fidelity) is None:
+    current = cell_code_hash(wildcards)
+    if recorded_code_hash(path) == current:
         return []
-    return [code_stamp(path)]
+    return [code_stamp(current, path)]
 
 
 def cell_runtime(wildcards):
@@ -217,8 +192,8 @@ def claims_paper_files(wildcards):
 
 
 def clean_code_inputs(wildcards):
-    """cell_code_inputs (common.smk) for a clean result: stale when its key is not current."""
-    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards, "clean")
+    """cell_code_inputs (common.smk) for a clean result: stale when made by other code."""
+    return stale_code_inputs(Path(f"{CLEAN_RESULTS}/{wildcards.cell}.json"), wildcards)
 
 
 # --- robustness study (workflow/rules/robustness.smk) ---
@@ -326,69 +301,14 @@ def beyond_inputs(wildcards):
 def beyond_files():
     """The beyond rule's outputs: paper_tables*/beyond.{md,tex}, paper_figures*/beyond.{png,pdf}
     (FIGURES: figures_common.smk)."""
-    return [
-        f"{TABLES}{BEYOND_TAG}/beyond.md",
-        f"{TABLES}{BEYOND_TAG}/beyond.tex",
-        f"{FIGURES}{BEYOND_TAG}/beyond.png",
-        f"{FIGURES}{BEYOND_TAG}/beyond.pdf",
-    ]
+    return [f"{TABLES}/beyond.md", f"{TABLES}/beyond.tex", f"{FIGURES}/beyond.png", f"{FIGURES}/beyond.pdf"]
 
 
 def beyond_report_files():
     """The files the report's rule `figures` adds with extra envs, the beyond outputs and the
     page of beyond.md, or none without them (the paper's report is unchanged).  (No rule name
     and colon on one line: snakemake --lint reads that as a rule beside these functions.)"""
-    if not EXTRA_ENVS:
-        return []
-    return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if not BEYOND_TAG else beyond_files()
-
-
-# --- the guide study (workflow/rules/guides.smk, gdir/guide_study.py) ---
-
-#: The study's env ids (config `guides_envs`) and guides (config `guides`), looked up now: a typo
-#: stops the workflow with the closest valid names.
-GUIDES_ENVS = [ex.extra_env(e) for e in config.get("guides_envs", [])]
-GUIDES = list(config.get("guides", []))
-GUIDES_LIMITS = config.get("guides_limits", {})
-
-
-def guides_grid():
-    """Every cell of the guide study (its exact and no-guide references are the paper's cell ids),
-    the robustness grid's seeds and instances capped per env by guides_limits."""
-    from gdir.guide_study import grid_cells
-
-    if "grid" not in _GUIDES:
-        _GUIDES["grid"] = grid_cells(
-            GUIDES_ENVS, GUIDES, config["robustness_seeds"], config["robustness_instances"], GUIDES_LIMITS
-        )
-    return _GUIDES["grid"]
-
-
-_GUIDES = {}
-
-
-def guides_references():
-    """The guide study's cells that the tables may read too: trial 0 of the exact guide (the
-    paper's GDIR cell) and of no guide (its twin) on each plain env, without planning the grid."""
-    from gdir.guide_study import AGENTS, Draw, cell_of
-
-    return {cell_of(a, g, Draw(e, 0, 1)).id for e in GUIDES_ENVS for a in AGENTS for g in ("exact", "none")}
-
-
-def guides_inputs(wildcards):
-    """Every cell `gdir guides` reads, missing ones through shards (none without envs)."""
-    return cell_inputs(guides_grid()) if GUIDES_ENVS else []
-
-
-def guides_files():
-    """The guides rule's outputs: paper_tables*/guides.{md,tex}, paper_figures*/guides.{png,pdf}
-    (tagged folders for options other than the shipped config's)."""
-    return [
-        f"{TABLES}{GUIDES_TAG}/guides.md",
-        f"{TABLES}{GUIDES_TAG}/guides.tex",
-        f"{FIGURES}{GUIDES_TAG}/guides.png",
-        f"{FIGURES}{GUIDES_TAG}/guides.pdf",
-    ]
+    return [*beyond_files(), f"{FIGURES}/pages/beyond.html"] if EXTRA_ENVS else []
 
 
 # --- shards: many cells in one job (gdir/shards.py; rule shard in workflow/rules/cells.smk) ---
@@ -456,14 +376,14 @@ def _estimate(root):
     return estimate
 
 
-def _status(root, fidelity):
+def _status(root):
     from gdir.shards import MISSING, STALE
 
     def status(cid):
         path = Path(f"{root}/{cid}.json")
         if not path.exists():
             return MISSING
-        return None if stale_reason_of(path, ex.parse_cell(cid), fidelity) is None else STALE
+        return None if recorded_code_hash(path) == code_hash_of(ex.parse_cell(cid)) else STALE
 
     return status
 
@@ -481,8 +401,6 @@ def planner(root):
             lazy = {"robustness": (lambda: {c.id for c in robustness_grid()}, base)}
             if EXTRA_ENVS:  # the beyond grid: its trial-0 cells are the part that may meet the tables'
                 lazy["beyond"] = (lambda: {c.id for c in beyond_grid()}, {c.id for c in beyond_base_cells()})
-            if GUIDES_ENVS:  # the guide study: its trial-0 references (the paper's ids) may meet the tables'
-                lazy["guides"] = (lambda: {c.id for c in guides_grid()}, guides_references())
         elif root == CLEAN_RESULTS:
             from gdir.claims import clean_cell_ids
 
@@ -492,7 +410,7 @@ def planner(root):
             return None
         _PLANNERS[root] = Planner(
             readers,
-            _status(root, None if root == RESULTS else fidelity),
+            _status(root),
             _estimate(root),
             _plain_env,
             lazy=lazy,
@@ -592,55 +510,26 @@ DERIVED_CODE = {
     "cells_csv": ("gdir.cli:main,cmd_frame",),
     "figures": ("gdir.figures.__main__",),
     "beyond": ("gdir.cli:main,cmd_beyond",),
-    "guides": ("gdir.cli:main,cmd_guides",),
 }
 DERIVED_STAMPS = "logs/derived-code-changed"
 _DERIVED = {}
 _DERIVED_STAMPED = {}
 
 
-#: The configuration each kind of derived output depends on: part of its key with its code.
-DERIVED_CONFIG = {"robustness": ROBUSTNESS_OPTIONS, "beyond": BEYOND_OPTIONS, "guides": GUIDES_OPTIONS}
-
-
-def _entry_point_modules():
-    """gdir's own modules registered through its plugin entry points (the registry imports them
-    by name, which the import graph cannot see)."""
-    from importlib.metadata import entry_points
-
-    from gdir.sources import PLUGIN_GROUPS
-
-    names = set()
-    for group in PLUGIN_GROUPS:
-        for ep in entry_points(group=group):
-            name = ep.value.partition(":")[0].strip()
-            if name.split(".")[0] == "gdir":
-                names.add(name)
-    return sorted(names)
-
-
 def derived_modules(kind):
     """Repository-relative paths of the gdir modules (and data files) a derived command of
-    ``kind`` can import (read): the import graph of its command and of gdir's entry points."""
+    ``kind`` can import (read)."""
     if kind not in _DERIVED:
-        closure = import_closure([*DERIVED_CODE[kind], *_entry_point_modules()])
+        closure = import_closure(DERIVED_CODE[kind])
         _DERIVED[kind] = tuple(sorted({*closure, *package_data(closure)}))
     return _DERIVED[kind]
 
 
 def derived_code_hash(kind):
-    """The key of a derived output of ``kind``: the content hash of derived_modules(kind) as they
-    are now and of the configuration it depends on (DERIVED_CONFIG); a rule's params.code_hash."""
+    """Content hash of derived_modules(kind) as they are now (a rule's params.code_hash)."""
     key = ("hash", kind)
     if key not in _DERIVED:
-        code = hash_files(derived_modules(kind))
-        options = {n: config.get(n) for n in DERIVED_CONFIG.get(kind, ())}
-        if options:
-            import hashlib
-
-            text = code + json.dumps(options, sort_keys=True, default=str)
-            code = hashlib.sha256(text.encode()).hexdigest()[:16]
-        _DERIVED[key] = code
+        _DERIVED[key] = hash_files(derived_modules(kind))
     return _DERIVED[key]
 
 

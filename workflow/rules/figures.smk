@@ -155,7 +155,7 @@ _code, _record = figure_code("page_{page}.html", f"{FIGURES}/pages/{{page}}.html
 
 
 rule page_html:
-    # The claims audit, the robustness report, the beyond report and the guide study as pages of the report.
+    # The claims audit, the robustness report and the beyond report as pages of the report.
     output:
         html=report(f"{FIGURES}/pages/{{page}}.html", caption="../report/page.rst", category="audit"),
         code=_record,
@@ -165,7 +165,7 @@ rule page_html:
     params:
         code_hash=derived_code_hash("figures"),
     wildcard_constraints:
-        page="claims|robustness|beyond|guides",
+        page="claims|robustness|beyond",
     conda:
         "../envs/gdir.yaml"
     log:

@@ -39,7 +39,7 @@ def table_category(wildcards):
 
 def page_md(wildcards):
     """The claims audit (one for every fidelity: it reads the paper's and the clean results), or
-    this run's robustness report, beyond report or guide study."""
+    this run's robustness report or beyond report."""
     if wildcards.page == "claims":
         return "paper_tables/claims.md"
     return f"{TABLES}/{wildcards.page}.md"

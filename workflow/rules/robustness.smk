@@ -9,7 +9,6 @@
 # hashes are), so one plan holds every cell and the cells travel in shards; the seed_dependence
 # rule writes the verdicts of the recomputed trial-0 results and fails when a cell planned
 # seed-invariant turned seed-dependent (its seeds were not planned: run the command again).
-# Other seed or instance counts than the shipped config's write paper_tables-robustness-<digest>/.
 
 localrules:
     seed_dependence,
@@ -38,17 +37,15 @@ rule seed_dependence:
 
 rule robustness:
     output:
-        md=f"{TABLES}{ROBUSTNESS_TAG}/robustness.md",
-        tex=f"{TABLES}{ROBUSTNESS_TAG}/robustness.tex",
-        json=f"{TABLES}{ROBUSTNESS_TAG}/robustness.json",
-        code=code_record(f"{TABLES}{ROBUSTNESS_TAG}", "robustness"),
+        md=f"{TABLES}/robustness.md",
+        tex=f"{TABLES}/robustness.tex",
+        json=f"{TABLES}/robustness.json",
+        code=code_record(TABLES, "robustness"),
     input:
         cells=robustness_inputs,
         verdicts=f"{TABLES}/seed_dependence.csv",
         code=derived_code_inputs(
-            "robustness",
-            code_record(f"{TABLES}{ROBUSTNESS_TAG}", "robustness"),
-            *(f"{TABLES}{ROBUSTNESS_TAG}/robustness.{x}" for x in ("md", "tex", "json")),
+            "robustness", code_record(TABLES, "robustness"), *(f"{TABLES}/robustness.{x}" for x in ("md", "tex", "json"))
         ),
     params:
         results=results_root,
@@ -58,7 +55,7 @@ rule robustness:
     conda:
         "../envs/gdir.yaml"
     log:
-        f"logs/robustness{TAG}{ROBUSTNESS_TAG}.log",
+        f"logs/robustness{TAG}.log",
     shell:
         "gdir robustness --results {params.results} --seeds {params.seeds} --instances {params.instances}"
         " --out-md {output.md} --out-tex {output.tex} --out-json {output.json} > {log} 2>&1 || (cat {log}; exit 1)"

@@ -29,31 +29,6 @@ properties:
     items: {type: string, pattern: "^[a-z0-9]+(-[a-z0-9]+)*$"}
     uniqueItems: true
     default: []
-  guides_envs:
-    description: env ids of the guide study (any discrete env id, a plugin's included)
-    type: array
-    items: {type: string}
-    uniqueItems: true
-    default: []
-  guides:
-    description: guide ids of the guide study (gdir/guides.py; a plugin's through gdir.guides)
-    type: array
-    items: {type: string}
-    uniqueItems: true
-    default: []
-  guides_limits:
-    description: per guide-study env id, caps on its seeds and instances (null lifts the cap)
-    type: object
-    additionalProperties:
-      oneOf:
-        - type: "null"
-        - type: object
-          properties:
-            seeds: {type: integer, minimum: 0}
-            instances: {type: integer, minimum: 0}
-          required: [seeds, instances]
-          additionalProperties: false
-    default: {}
   beyond_limits:
     description: per extra env id, caps on the beyond grid's seeds and instances (null lifts the cap)
     type: object
